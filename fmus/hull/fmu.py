@@ -160,6 +160,7 @@ class DdmsHull(Fmi2Slave):
 
     def do_step(self, current_time, step_size):
         with self.io.guard(f"hull step at t = {current_time:.3f} s", step=True) as result:
+            self.io.check_usable()
             io = self.io
             forces = io.real[self._forces].reshape(N_FAIRLEADS, 3)
             if self.state is None:

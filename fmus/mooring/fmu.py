@@ -226,6 +226,7 @@ class DdmsMooring(Fmi2Slave):
 
     def do_step(self, current_time, step_size):
         with self.io.guard(f"mooring step at t = {current_time:.3f} s", step=True) as result:
+            self.io.check_usable()
             positions, velocities = self._motion()
             if self.io["inputs_at_step_end"]:
                 p0, v0 = self.previous

@@ -103,6 +103,7 @@ class DdmsWaves(Fmi2Slave):
 
     def do_step(self, current_time, step_size):
         with self.io.guard(f"waves step at t = {current_time:.3f} s", step=True) as result:
+            self.io.check_usable()
             self._write_outputs(current_time + step_size)
         return result["ok"]
 

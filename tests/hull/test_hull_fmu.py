@@ -161,7 +161,7 @@ def test_build_with_user_hull_file(tmp_path, hull_file):
     """``build_fmus.py hull --config FILE`` bundles the hull file and its database in the FMU."""
     import build_fmus
 
-    fmu = build_fmus.build("hull", tmp_path / "spar_hull.fmu", config=hull_file, shim=False)
+    fmu = build_fmus.build("hull", tmp_path / "spar_hull.fmu", config=hull_file)
     t = np.arange(0.0, 20.0 + DT / 2, DT)
     res = fmpy.simulate_fmu(str(fmu), start_values={"initial_heave": 0.5}, stop_time=20.0, step_size=DT,
                             output_interval=DT, input=_inputs(t, 0.0 * t, np.zeros((12, 3))), output=["heave"])

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from conftest import DDMS_FILE, TABLE1_FILE, mixed_system, quiet_stdout
+from mooring_systems import DDMS_FILE, TABLE1_FILE, mixed_system, quiet_stdout
 
 from fmus.common.current import CurrentProfile
 from fmus.common.errors import ConvergenceError, ParameterError

@@ -6,7 +6,7 @@ from __future__ import annotations
 import fmpy
 import numpy as np
 import pytest
-from conftest import DDMS_FILE, mixed_system
+from mooring_systems import DDMS_FILE, mixed_system
 from fmpy import extract, read_model_description
 from fmpy.fmi1 import FMICallException
 from fmpy.fmi2 import FMU2Slave
@@ -182,7 +182,7 @@ def test_custom_moordyn_file_builds_its_own_interface(tmp_path):
     system = mixed_system(friction=0.3)
     config = tmp_path / "mixed.dat"
     write_moordyn(system, config)
-    fmu = build_fmus.build("mooring", tmp_path / "mixed.fmu", config=config, shim=False)
+    fmu = build_fmus.build("mooring", tmp_path / "mixed.fmu", config=config)
     md = read_model_description(str(fmu))
     names = {v.name for v in md.modelVariables}
     assert {"fairlead_1_x", "fairlead_2_vz", "tension_2", "anchor_tension_1"} <= names

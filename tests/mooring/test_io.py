@@ -6,7 +6,7 @@ import logging
 
 import numpy as np
 import pytest
-from conftest import DDMS_FILE, TABLE1_FILE, mixed_system
+from mooring_systems import DDMS_FILE, TABLE1_FILE, mixed_system
 
 from fmus.common.errors import InputFileError, ParameterError
 from fmus.mooring.core.io import read_moordyn, read_tension_table, write_moordyn, write_tension_table

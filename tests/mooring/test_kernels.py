@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from conftest import mixed_system
+from mooring_systems import mixed_system
 from reference import chain_residual, dense, element_tl, free_mask, hermite
 
 from fmus.common.errors import ParameterError

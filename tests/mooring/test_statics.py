@@ -13,7 +13,7 @@ import io
 
 import numpy as np
 import pytest
-from conftest import DDMS_FILE
+from mooring_systems import DDMS_FILE
 
 from fmus.mooring.core.catenary import solve_catenary
 from fmus.mooring.core.io import read_moordyn

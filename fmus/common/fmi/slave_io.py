@@ -10,6 +10,12 @@ An adapter is a ``pythonfmu.Fmi2Slave`` subclass that owns one :class:`SlaveIO`:
   convergence) is logged at error level with its message verbatim, then re-raised (during
   initialisation) or turned into a ``False`` step result (``fmi2Discard``);
 - the FMU state is a pickled copy of the variable arrays plus the adapter's core state;
+- behind the project's C shim (the built FMUs) no Python exception ever reaches pythonfmu's
+  binary: its handler of a Python exception drops the references to the slave class, instance and
+  message list, which its destructor drops again (a double Py_DECREF that corrupts the
+  interpreter, seen as random crashes in later garbage collections). Errors are logged at error
+  level and the call returns normally; the shim answers such a call with fmi2Error. Without the
+  shim (pure-Python use, ``--no-shim`` builds) errors are raised as before;
 - outputs are valid in initialisation mode, as FMI 2.0 requires of initial unknowns: an adapter
   registers ``initial_outputs`` (a function computing its outputs from the current parameters and
   inputs); between ``enter_initialization`` and ``exit_initialization`` a read of any output runs it
@@ -20,9 +26,11 @@ from __future__ import annotations
 
 import contextlib
 import copy
+import functools
 import logging
 import pickle
 from collections.abc import Callable, Iterable, Iterator
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -39,6 +47,14 @@ USER_ERRORS = (ParameterError, InputFileError, ConvergenceError)
 _PY_TYPES = {float: Real, int: Integer, bool: Boolean, str: String}
 _LEVEL_TO_STATUS = ((logging.ERROR, Fmi2Status.error), (logging.WARNING, Fmi2Status.warning),
                     (logging.NOTSET, Fmi2Status.ok))
+
+
+def behind_shim(resources: str | None) -> bool:
+    """Whether this instance runs behind the project's C shim (pythonfmu's binary moved beside it)."""
+    if not resources:
+        return False
+    binaries = Path(resources).parent / "binaries" / "linux64"
+    return binaries.is_dir() and any(binaries.glob("*_pythonfmu.so"))
 
 
 class StepError(RuntimeError):
@@ -78,6 +94,8 @@ class SlaveIO:
         self.is_real = np.array([v.type is float for v in self.table])
         self.is_output = np.array([v.causality == "output" for v in self.table])
         self.initialized = False
+        self.report_only = behind_shim(getattr(slave, "resources", None))
+        self.failure: str | None = None  # an error swallowed outside a step (behind the shim)
         self.in_initialization = False
         self.initial_outputs: Callable[[], None] | None = None
         self._stale = True
@@ -87,6 +105,11 @@ class SlaveIO:
             else:
                 self.other[vr] = v.start if v.start is not None else v.type()
             self._register(vr, v)
+        # pythonfmu calls these by name on the instance: wrap the adapter's (or pythonfmu's)
+        # accessor so that a bad call is logged and answered with an error status, not raised
+        for name in ("get_real", "set_real", "get_integer", "set_integer", "get_boolean", "set_boolean",
+                     "get_string", "set_string"):
+            setattr(slave, name, self._protected(name, getattr(slave, name)))
 
     # -- registration -----------------------------------------------------------------------
     def _register(self, vr: int, v: Variable) -> None:
@@ -125,9 +148,25 @@ class SlaveIO:
     def _check_settable(self, name: str) -> None:
         v = self.table[self.by_name[name]]
         if self.initialized and v.causality == "parameter" and v.fmi_variability == "fixed":
-            message = f"parameter '{name}' is fixed: it cannot change after initialisation"
-            self.slave.log(message, Fmi2Status.error)
             raise ParameterError(name, "(set after initialisation)", "set before fmi2ExitInitializationMode")
+
+    def _protected(self, name: str, method: Callable) -> Callable:
+        """``method`` that, behind the shim, logs an error instead of raising it."""
+        kind = float if name.endswith("real") else {"integer": int, "boolean": bool, "string": str}[name.split("_")[1]]
+
+        @functools.wraps(method)
+        def call(*args):
+            try:
+                return method(*args)
+            except Exception as exc:  # noqa: BLE001 -- every error is reported through FMI
+                self.slave.log(f"{name}: {exc}", Fmi2Status.error)
+                if not self.report_only:
+                    raise
+                if name.startswith("get_"):
+                    return [kind()] * len(args[0])
+                return None
+
+        return call
 
     # -- fast value access (override Fmi2Slave.get_real / set_real with these) ---------------
     def get_real(self, vrs: list[int]) -> list[float]:
@@ -167,6 +206,7 @@ class SlaveIO:
     def _compute_initial_outputs(self) -> None:
         if self.initial_outputs is None:
             raise RuntimeError("the adapter registered no initial_outputs function")
+        self.failure = None  # a retry with corrected parameters clears an earlier failure
         with self.guard("initialisation"):
             self.initial_outputs()
         self._stale = False
@@ -192,10 +232,10 @@ class SlaveIO:
     def guard(self, what: str, step: bool = False) -> Iterator[dict]:
         """Run a core call, forward its log records, report user errors through FMI.
 
-        Use as ``with io.guard("initialisation") as result: ...``. With ``step=True`` an error
-        sets ``result["ok"] = False`` (the caller returns it from ``do_step``: fmi2Discard)
-        instead of propagating; otherwise the error is re-raised after logging (pythonfmu then
-        answers the FMI call with an error status).
+        Use as ``with io.guard("initialisation") as result: ...``. An error is logged at error
+        level and sets ``result["ok"] = False``; with ``step=True`` the caller returns that from
+        ``do_step`` (pythonfmu: fmi2Discard, the shim: fmi2Error). Otherwise it is re-raised after
+        logging, except behind the shim, where it is swallowed (see the module docstring).
         """
         result = {"ok": True}
         handler = _Forwarder()
@@ -211,9 +251,11 @@ class SlaveIO:
             self._forward(handler.records)
             handler.records.clear()
             self.slave.log(f"{what}: {exc}", Fmi2Status.error)
-            if not step:
-                raise
             result["ok"] = False
+            if not step:
+                self.failure = f"{what}: {exc}"
+                if not self.report_only:
+                    raise
         except StepError as exc:
             self._forward(handler.records)
             handler.records.clear()
@@ -224,14 +266,21 @@ class SlaveIO:
             handler.records.clear()
             self.slave.log(f"{what}: internal error {type(exc).__name__}: {exc}", Fmi2Status.error)
             logger.exception("internal error during %s", what)
-            if not step:
-                raise
             result["ok"] = False
+            if not step:
+                self.failure = f"{what}: internal error {type(exc).__name__}: {exc}"
+                if not self.report_only:
+                    raise
         finally:
             package_logger.removeHandler(handler)
             package_logger.setLevel(previous_level)
             package_logger.propagate = previous_propagate
             self._forward(handler.records)
+
+    def check_usable(self) -> None:
+        """Raise :class:`StepError` if an earlier error (e.g. at initialisation) left no model to step."""
+        if self.failure is not None:
+            raise StepError(f"not stepped: an earlier call failed ({self.failure})")
 
     def _forward(self, records: list[logging.LogRecord]) -> None:
         for record in records:

@@ -17,10 +17,15 @@
  *     only if the host asked for logging (and for the categories it selected), with '%' escaped
  *     since FMI loggers take a format string.
  *  4. maps statuses to FMI semantics (see shim_status):
- *       - Fatal or Discard after the model logged an fmi2Error message in the same call -> Error
- *         (a user error: bad parameter, bad input file, no convergence; this instance is unusable,
- *         the others are not); pythonfmu's own "Fatal py exception" message that follows is then
- *         forwarded as an Error-level detail, and only if the host asked for logging;
+ *       - any status after the model logged an fmi2Error message in the same call -> Error (a user
+ *         error: bad parameter, bad input file, no convergence; this instance is unusable, the
+ *         others are not). Behind the shim our adapters report errors this way only -- log, then
+ *         return normally -- because pythonfmu's binary corrupts the interpreter on a Python
+ *         exception (its cleanPyObject() drops the class, instance and message-list references
+ *         in the exception handler and again in the destructor: a double Py_DECREF, and later
+ *         calls use the freed instance). A Fatal that still follows an error message (an adapter
+ *         built without the shim's protocol) is mapped the same way, pythonfmu's "Fatal py
+ *         exception" message being forwarded as an Error-level detail only if the host asked;
  *       - Fatal with no such message (an exception the model did not report, a crash) -> Fatal;
  *       - Discard with no error message (a step the model declined) -> Discard;
  *       - anything else unchanged.
@@ -131,7 +136,7 @@ static void shim_logger(fmi2ComponentEnvironment env, fmi2String instance_name, 
 
 /* The status mapping documented at the top of this file. */
 static fmi2Status shim_status(const Shim *s, fmi2Status status) {
-    if ((status == fmi2Fatal || status == fmi2Discard) && s->error_logged) return fmi2Error;
+    if (s->error_logged && status != fmi2Error) return fmi2Error;
     return status;
 }
 

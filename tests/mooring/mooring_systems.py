@@ -1,4 +1,8 @@
-"""Fixtures of the mooring tests: shipped files, small systems, a quiet MoorDyn."""
+"""Helpers of the mooring tests: shipped files, small systems, a quiet MoorDyn.
+
+A module of its own (not conftest.py): the tests import from it, and every test directory has a
+conftest module of that same name.
+"""
 
 from __future__ import annotations
 
@@ -7,7 +11,6 @@ import os
 from pathlib import Path
 
 import numpy as np
-import pytest
 
 from fmus.mooring.core.system import Environment, Line, LineType, MooringSystem, Point, PointKind
 from fmus.mooring.core.tension import ConstantEA, TableLaw
@@ -59,7 +62,3 @@ def mixed_system(friction: float = 0.5, shared_fairlead: bool = False) -> Moorin
     env = Environment(depth=200.0, friction_coefficient=friction, friction_damping=5.0e4)
     return MooringSystem(types, points, lines, env)
 
-
-@pytest.fixture
-def mixed():
-    return mixed_system()
