@@ -6,10 +6,10 @@ from __future__ import annotations
 import fmpy
 import numpy as np
 import pytest
-from mooring_systems import DDMS_FILE, mixed_system
 from fmpy import extract, read_model_description
 from fmpy.fmi1 import FMICallException
 from fmpy.fmi2 import FMU2Slave
+from mooring_systems import DDMS_FILE, mixed_system
 
 from fmus.common.current import CurrentProfile
 from fmus.mooring.core.io import read_moordyn, write_moordyn
