@@ -3,8 +3,8 @@
 
     python benchmarks/sweep_throughput.py [--runs 4] [--duration 1800]
 
-Each run is a coupled DDMS run (waves, hull, mooring FMUs) in a worker process; the cluster start
-is excluded (timed from the first submission to the last result). Run on an idle 2-core machine.
+Each run is a coupled DDMS run (waves, hull, mooring FMUs) in a worker process; each sweep is timed
+whole, the start of its LocalCluster (a few seconds) included. Run on an idle 2-core machine.
 """
 
 from __future__ import annotations
@@ -35,14 +35,17 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--runs", type=int, default=4)
     parser.add_argument("--duration", type=float, default=1800.0)
+    parser.add_argument("--json", type=Path, default=ROOT / "benchmarks" / "results" / "sweep_throughput.json")
     args = parser.parse_args()
     with tempfile.TemporaryDirectory() as tmp:
-        timed_sweep(2, 2, 60.0, Path(tmp) / "warm")  # stage the FMUs' sources, fill numba's cache
+        timed_sweep(2, 2, 660.0, Path(tmp) / "warm")  # stage the FMUs' sources, fill numba's cache
         t1 = timed_sweep(1, args.runs, args.duration, Path(tmp) / "one")
         t2 = timed_sweep(2, args.runs, args.duration, Path(tmp) / "two")
     result = {"runs": args.runs, "duration_s": args.duration, "one_worker_s": t1, "two_workers_s": t2,
               "speedup": t1 / t2}
     print(json.dumps(result, indent=2))
+    args.json.parent.mkdir(parents=True, exist_ok=True)
+    args.json.write_text(json.dumps(result, indent=2) + "\n")
 
 
 if __name__ == "__main__":

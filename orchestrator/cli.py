@@ -94,15 +94,14 @@ def _sweep(args: argparse.Namespace) -> None:
     bad = [w for w in waves if w not in WAVE_TYPES]
     if bad:
         sys.exit(f"unknown wave types {bad}; choose from {WAVE_TYPES}")
-    base = RunConfig(case_file=case_file, dt=args.dt, fmu_dir=args.fmu_dir.resolve(),
-                     duration=args.duration if args.duration is not None else 0.0)
-    keys = matrix(cases, waves, args.seeds, args.first_seed)
-    if args.duration is None:  # each case's own duration
-        base_by_case = {c: available[c].duration for c in cases}
-        durations = set(base_by_case.values())
+    duration = args.duration
+    if duration is None:  # each case's own duration, which must then be common
+        durations = {available[c].duration for c in cases}
         if len(durations) != 1:
-            sys.exit("cases with different durations: give --duration")
-        base = RunConfig(case_file=case_file, dt=args.dt, fmu_dir=args.fmu_dir.resolve(), duration=durations.pop())
+            sys.exit(f"cases {cases} have different durations {sorted(durations)}: give --duration")
+        duration = durations.pop()
+    base = RunConfig(case_file=case_file, dt=args.dt, fmu_dir=args.fmu_dir.resolve(), duration=duration)
+    keys = matrix(cases, waves, args.seeds, args.first_seed)
     args.out.mkdir(parents=True, exist_ok=True)
     sweep(keys, base, args.out, scheduler=args.scheduler, workers=args.workers, retries=args.retries)
     table, fits = extremes_table(args.out / "summary.nc")
@@ -169,6 +168,8 @@ def main(argv: list[str] | None = None) -> None:
         args.func(args)
     except KeyboardInterrupt:
         sys.exit("interrupted: results written so far are kept")
+    except (ValueError, FileNotFoundError) as exc:  # bad case, case file, offset DOF, missing FMU
+        sys.exit(f"error: {exc}")
 
 
 if __name__ == "__main__":
