@@ -23,6 +23,7 @@ import tempfile
 import time
 from pathlib import Path
 
+import h5py
 import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -100,7 +101,11 @@ def main() -> None:
     with tempfile.TemporaryDirectory() as tmp:
         run_fmus(60.0, Path(tmp) / "warm")  # compile / stage once, so neither timing below pays for it
         t_fmu = run_fmus(args.duration, Path(tmp) / "run")
-    t_core, _ = run_cores(args.duration)
+        with h5py.File(Path(tmp) / "run" / "results.nc", "r") as f:
+            surge_fmu = f["surge"][1:]  # the record starts with t = 0
+    t_core, surge_core = run_cores(args.duration)
+    # both loops must do the same work for the ratio to mean anything
+    surge_difference = float(np.max(np.abs(surge_fmu - surge_core)))
     t_md = run_moordyn_alone(args.moordyn_duration) * args.duration / args.moordyn_duration
     result = {
         "duration_s": args.duration,
@@ -111,6 +116,7 @@ def main() -> None:
         "fmi_master_overhead": t_fmu / t_core - 1.0,
         "fmu_run_over_moordyn": t_fmu / t_md,
         "fmu_run_real_time_factor": args.duration / t_fmu,
+        "max_surge_difference_fmu_vs_cores_m": surge_difference,
     }
     args.json.parent.mkdir(parents=True, exist_ok=True)
     args.json.write_text(json.dumps(result, indent=2))
