@@ -121,26 +121,21 @@ def _read_options(resources: str | Path | None) -> dict:
 #: The DDMS interface: the variable table of mooring.fmu.
 DDMS_VARIABLES = make_variables(*interface_of(read_moordyn(DEFAULT_CONFIG)))
 
-#: A table set by :func:`build_resources` for the build that follows (read once).
-_NEXT_BUILD_TABLE: list[tuple[Variable, ...]] = []
+VARIABLES = DDMS_VARIABLES
 
 
-def __getattr__(name: str):
-    """``VARIABLES``: the DDMS table, or once after :func:`build_resources` the table of its file.
-
-    The build (``fmus.common.fmi.build.build_fmu``) reads ``VARIABLES`` right after calling
-    ``build_resources``; every other reader (docs/interface.md, later builds) gets the DDMS table.
-    """
-    if name == "VARIABLES":
-        return _NEXT_BUILD_TABLE.pop() if _NEXT_BUILD_TABLE else DDMS_VARIABLES
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+def variables(options: dict) -> tuple[Variable, ...]:
+    """The variable table of an FMU built with ``options`` (the build and the instance both use it)."""
+    if "positions" in options:
+        return make_variables(options["positions"], options["anchored"])
+    return DDMS_VARIABLES
 
 
 def build_resources(config: Path) -> tuple[dict[str, Path], dict]:
     """For ``build_fmus.py mooring --config FILE``: bundle a MoorDyn file and its table files.
 
-    The FMU's ports follow the file: the table for it is what ``VARIABLES`` gives the build that
-    follows (once), and the options tell the built FMU to use it.
+    The FMU's ports follow the file: the options carry its coupled points, from which
+    :func:`variables` gives the table, at build time and in the built FMU.
     """
     config = Path(config).resolve()
     system = read_moordyn(config)  # validates the file (InputFileError names file, line, field)
@@ -151,7 +146,6 @@ def build_resources(config: Path) -> tuple[dict[str, Path], dict]:
             table = Path(source).resolve()
             extra[f"mooring/{table.relative_to(config.parent).as_posix()}"] = table
     positions, anchored = interface_of(system)
-    _NEXT_BUILD_TABLE[:] = [make_variables(positions, anchored)]
     return extra, {"config_file": f"mooring/{config.name}", "positions": positions, "anchored": anchored}
 
 
@@ -164,10 +158,7 @@ class DdmsMooring(Fmi2Slave):
     def __init__(self, **kwargs):
         super().__init__(**kwargs)
         self.options = _read_options(self.resources)
-        if "positions" in self.options:
-            table = make_variables(self.options["positions"], self.options["anchored"])
-        else:
-            table = DDMS_VARIABLES
+        table = variables(self.options)
         self.io = SlaveIO(self, table)
         io = self.io
         self.n = sum(1 for v in table if v.name.startswith("tension_"))

@@ -86,8 +86,8 @@ def build_fmu(
     Parameters
     ----------
     adapter : str
-        Adapter module, e.g. ``"fmus.waves.fmu"``; it defines ``VARIABLES`` and one
-        ``Fmi2Slave`` subclass.
+        Adapter module, e.g. ``"fmus.waves.fmu"``; it defines ``VARIABLES`` (or, when its ports
+        depend on the build's options, ``variables(options)``) and one ``Fmi2Slave`` subclass.
     output : Path
         The ``.fmu`` file to write.
     module_name : str
@@ -108,7 +108,7 @@ def build_fmu(
     from pythonfmu import FmuBuilder
 
     module = importlib.import_module(adapter)
-    table: tuple[Variable, ...] = module.VARIABLES
+    table: tuple[Variable, ...] = module.variables(options or {}) if hasattr(module, "variables") else module.VARIABLES
     source = Path(module.__file__)
     output = Path(output).resolve()
     output.parent.mkdir(parents=True, exist_ok=True)
