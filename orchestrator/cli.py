@@ -81,6 +81,7 @@ def _report(args: argparse.Namespace) -> None:
 def _sweep(args: argparse.Namespace) -> None:
     from orchestrator.cases import load_cases
     from orchestrator.extremes import extremes_table, plot_fits
+    from orchestrator.report import sweep_findings
     from orchestrator.run import RunConfig
     from orchestrator.sweep import matrix, sweep
 
@@ -109,6 +110,9 @@ def _sweep(args: argparse.Namespace) -> None:
     print(table)
     if fits:
         print(f"wrote {plot_fits(fits, args.out / 'extremes.png')}")
+    findings = sweep_findings(args.out / "summary.nc")
+    (args.out / "findings.md").write_text(findings)
+    print(findings)
 
 
 def main(argv: list[str] | None = None) -> None:

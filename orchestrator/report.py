@@ -6,6 +6,8 @@ case, and checks the paper's qualitative findings on our numbers (Sun et al. 201
 7): (1) current and slow drift push the hull downstream, with the surge energy concentrated at low
 frequency; (2) wave groups raise the slow-drift surge and the line tensions; (3) the effect is larger
 in Case 2 than in Case 1. Each finding is reported as it comes out, with its numbers.
+``sweep_findings(summary_nc)`` checks the same findings on the averages over the seeds of a sweep,
+with the seed-to-seed spread.
 """
 
 from __future__ import annotations
@@ -83,6 +85,53 @@ def compare_runs(dirs: list[Path], out: Path | None = None, transient: float = T
                 plot_wave_records(pair, out / f"waves_{case}.png", {"Hs": sea.Hs, "Tp": sea.Tp, "gamma": sea.gamma})
         (out / "report.md").write_text(text)
     return text
+
+
+def sweep_findings(summary_nc: Path) -> str:
+    """The paper's findings checked on a sweep: statistics averaged over seeds, with their spread.
+
+    For each (case, wave type) every statistic of surge and of lines #2 and #8 is averaged over the
+    seeds (the mean of the 3-h maxima, the mean standard deviation, ...); the findings are checked
+    on those averages, and a table gives the mean and the seed-to-seed standard deviation.
+    """
+    import numpy as np
+    import xarray as xr
+
+    from orchestrator.sweep import STAT_NAMES
+
+    with xr.open_dataset(summary_nc, engine="h5netcdf") as ds:
+        ds = ds.load()
+    channels = ["surge", "tension_2", "tension_8"]
+    groups = sorted({(str(c), str(w)) for c, w in zip(ds["case"].values, ds["waves"].values, strict=True)})
+    stats: dict[tuple[str, str], dict[str, ChannelStats]] = {}
+    lines = ["# The paper's findings on a sweep", "",
+             f"Averages over the seeds of each (case, wave type), after t = {float(ds.attrs['transient']):g} s; "
+             "+- is the seed-to-seed standard deviation.", "",
+             "| case | waves | seeds | mean surge [m] | surge std [m] | slow-drift surge std [m] "
+             "| line #8 std [kN] | line #8 max [kN] | line #2 max [kN] |",
+             "|---|---|---|---|---|---|---|---|---|"]
+    for case, waves in groups:
+        runs = np.flatnonzero(((ds["case"] == case) & (ds["waves"] == waves)).values)
+        values = ds["value"].isel(run=runs)
+        stats[case, waves] = {ch: ChannelStats(**{k: float(values.sel(channel=ch, stat=k).mean()) for k in STAT_NAMES})
+                              for ch in channels}
+        cells = [_spread(values, *c) for c in (("surge", "mean"), ("surge", "std"), ("surge", "slow_std"),
+                                               ("tension_8", "std", 1e-3, 1), ("tension_8", "max", 1e-3, 0),
+                                               ("tension_2", "max", 1e-3, 0))]
+        lines.append(f"| {case} | {waves} | {runs.size} | " + " | ".join(cells) + " |")
+    lines += ["", "## Findings", ""]
+    lines += _finding_drift(stats)
+    lines += _finding_groups(stats)
+    lines += _finding_cases(stats)
+    return "\n".join(lines) + "\n"
+
+
+def _spread(values, channel: str, stat: str, scale: float = 1.0, digits: int = 3) -> str:
+    """'mean +- std' over the runs of one statistic of one channel."""
+    import numpy as np
+
+    v = values.sel(channel=channel, stat=stat).values * scale
+    return f"{np.mean(v):.{digits}f} +- {np.std(v, ddof=1):.{digits}f}"
 
 
 def _verdict(ok: bool) -> str:

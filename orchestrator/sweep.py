@@ -2,9 +2,10 @@
 
 Every run is ``orchestrator.run.run(config)`` in a worker process (the FMUs are loaded inside the
 worker), writing ``<out>/runs/<case>-<waves>-seed<k>/results.nc`` and its ``summary.json`` (maxima,
-minima, means and standard deviations of surge, heave, pitch and every line tension after the
-transient). A run whose summary exists and whose results are complete is skipped, so a sweep
-resumes where it stopped; a failed run, or one on a worker that died, is retried. The combined
+minima, means and standard deviations, total, slow-drift and wave-frequency, of surge, heave,
+pitch and every line tension after the transient). A run whose results are complete is skipped,
+so a sweep resumes where it stopped (its summary is remade from its results if missing or written
+by an earlier version); a failed run, or one on a worker that died, is retried. The combined
 table goes to ``<out>/summary.nc`` and ``<out>/summary.csv``; extreme-value statistics to
 ``<out>/extremes.md`` (see :mod:`orchestrator.extremes`).
 
@@ -30,7 +31,8 @@ SUMMARY_FILE = "summary.json"
 #: One core per worker: no hidden BLAS / numba thread pools competing for the cores.
 WORKER_ENV = {"OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1", "MKL_NUM_THREADS": "1",
               "NUMBA_NUM_THREADS": "1"}
-STAT_NAMES = ("max", "min", "mean", "std")
+#: Per-run statistics of each channel (slow_std: content below the slow-drift cut-off; wave_std: the rest).
+STAT_NAMES = ("max", "min", "mean", "std", "slow_std", "wave_std")
 
 
 @dataclass(frozen=True)
@@ -65,8 +67,8 @@ def summarise(run_dir: Path, transient: float = TRANSIENT) -> dict:
 
 
 def is_done(run_dir: Path) -> bool:
-    """A finished run: complete results and a summary."""
-    if not (run_dir / SUMMARY_FILE).exists() or not (run_dir / "results.nc").exists():
+    """A finished run: its results are complete (its summary can always be made from them)."""
+    if not (run_dir / "results.nc").exists():
         return False
     import h5netcdf
 
@@ -77,8 +79,25 @@ def is_done(run_dir: Path) -> bool:
         return False
 
 
+def read_summary(run_dir: Path, transient: float = TRANSIENT) -> dict:
+    """A finished run's ``summary.json``, (re)made from its results if missing or out of date.
+
+    Out of date: another transient, or fewer statistics than :data:`STAT_NAMES` (a summary written
+    by an earlier version). Re-summarising reads the results only; the run is not repeated.
+    """
+    path = run_dir / SUMMARY_FILE
+    if path.exists():
+        summary = json.loads(path.read_text())
+        if summary.get("transient") == transient and all(
+                set(STAT_NAMES) <= set(stats) for stats in summary["channels"].values()):
+            return summary
+    summary = summarise(run_dir, transient)
+    path.write_text(json.dumps(summary, indent=1))
+    return summary
+
+
 def run_one(config: RunConfig, transient: float = TRANSIENT) -> dict:
-    """Run one configuration (in a worker) and return its summary; idempotent."""
+    """Run one configuration (in a worker) unless it is finished, and return its summary."""
     import logging as _logging
 
     from orchestrator.run import run
@@ -88,9 +107,7 @@ def run_one(config: RunConfig, transient: float = TRANSIENT) -> dict:
     if not is_done(out):
         (out / SUMMARY_FILE).unlink(missing_ok=True)
         run(config)
-        summary = summarise(out, transient)
-        (out / SUMMARY_FILE).write_text(json.dumps(summary, indent=1))
-    return json.loads((out / SUMMARY_FILE).read_text())
+    return read_summary(out, transient)
 
 
 def sweep(keys: list[RunKey], base: RunConfig, out: Path, scheduler: str | None = None, workers: int = 2,
@@ -105,7 +122,7 @@ def sweep(keys: list[RunKey], base: RunConfig, out: Path, scheduler: str | None 
     todo = []
     for key, config in configs.items():
         if is_done(Path(config.out)):
-            summaries[key] = json.loads((Path(config.out) / SUMMARY_FILE).read_text())
+            summaries[key] = read_summary(Path(config.out), transient)
         else:
             todo.append(key)
     logger.info("sweep: %d runs, %d already done", len(keys), len(keys) - len(todo))

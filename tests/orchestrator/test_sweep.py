@@ -45,8 +45,14 @@ def test_two_worker_sweep_equals_serial_and_resumes(fmu_set, serial, tmp_path):
         assert s == serial[f"{s['case']}-{s['waves']}-seed{s['seed']}"]  # bit for bit
     assert (tmp_path / "summary.nc").exists() and (tmp_path / "summary.csv").exists()
     assert len((tmp_path / "summary.csv").read_text().splitlines()) == 1 + 4 * 15
-    # resumable: a second sweep finds every run done and starts no cluster
+    # resumable: a second sweep finds every run done and starts no cluster; a summary written by an
+    # earlier version (fewer statistics) is remade from the results, the run is not repeated
     stamps = {k.name: (tmp_path / "runs" / k.name / "results.nc").stat().st_mtime_ns for k in keys}
+    old = tmp_path / "runs" / keys[0].name / "summary.json"
+    outdated = json.loads(old.read_text())
+    for stats in outdated["channels"].values():
+        del stats["slow_std"]
+    old.write_text(json.dumps(outdated))
     again = sweep(keys, base, tmp_path, workers=2, transient=TRANSIENT, progress=False)
     assert again == summaries
     assert stamps == {k.name: (tmp_path / "runs" / k.name / "results.nc").stat().st_mtime_ns for k in keys}
@@ -109,3 +115,9 @@ def test_extremes_table_from_a_sweep_summary(fmu_set, serial, tmp_path):
     table, fits = extremes_table(tmp_path / "summary.nc")
     assert "| gom | groups | tension_8 |" in table and "API RP 2SK" in table
     assert fits["gom", "groups", "tension_8"].samples == 4
+    from orchestrator.report import sweep_findings
+
+    findings = sweep_findings(tmp_path / "summary.nc")
+    assert "| gom | groups | 4 |" in findings and "2. Wave groups raise" in findings
+    groups = serial["gom-groups-seed1"]["channels"]["surge"], serial["gom-groups-seed2"]["channels"]["surge"]
+    assert f"{(groups[0]['slow_std'] + groups[1]['slow_std']) / 2:.3f} +- " in findings  # mean over the seeds
