@@ -112,7 +112,8 @@ def plot_fits(fits: dict, out: Path) -> Path:
         p = (np.arange(1, x.size + 1) - 0.44) / (x.size + 0.12)  # Gringorten plotting positions
         reduced = -np.log(-np.log(p))
         dots = ax.plot(x / 1e3, reduced, "o", label=f"{case}/{waves} {line}")[0]
-        grid = np.linspace(x.min() * 0.97, x.max() * 1.03, 50)
+        span = max(x.max() - x.min(), 1e-3 * x.max())
+        grid = np.linspace(x.min() - 0.25 * span, x.max() + 0.25 * span, 50)
         ax.plot(grid / 1e3, (grid - fit.location) / max(fit.scale, 1e-12), "-", color=dots.get_color())
     ax.set(xlabel="3-h maximum tension [kN]", ylabel="Gumbel reduced variate -ln(-ln F)",
            title="Fitted Gumbel distributions of the governing line's maxima")
