@@ -43,9 +43,14 @@ def plot_wave_records(files: list[Path], out: Path, sea: dict) -> Path:
 
     Hs, Tp, gamma = sea["Hs"], sea["Tp"], sea["gamma"]
     fig, axes = plt.subplots(2, 2, figsize=(13, 8.5))
+    records = list(axes[0])
+    if len(files) == 1:  # one record: its elevation over the whole top row
+        for ax in records:
+            ax.remove()
+        records = [fig.add_subplot(2, 1, 1)]
     f_t = np.linspace(0.2 / Tp, 4.0 / Tp, 800)
     axes[1, 0].plot(f_t, 2 * np.pi * jonswap(2 * np.pi * f_t, Hs, Tp, gamma), "k-", lw=2, label="target JONSWAP")
-    for path, ax in zip(files, axes[0], strict=False):
+    for path, ax in zip(files, records, strict=False):
         with xr.open_dataset(path, engine="h5netcdf") as ds:
             t, eta, attrs = ds["time"].values, ds["eta"].values, dict(ds.attrs)
         m = settled(t, attrs)

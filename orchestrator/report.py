@@ -27,12 +27,15 @@ def _label(attrs: dict) -> str:
 
 
 def write_run_report(run_dir: Path, transient: float = TRANSIENT) -> list[Path]:
-    """Figures (motions, tensions) and ``stats.md`` of one run directory."""
+    """Figures (waves, motions, tensions) and ``stats.md`` of one irregular-wave run directory."""
     from orchestrator.figures import plot_motions, plot_tensions
+    from orchestrator.plots import plot_wave_records
 
     run_dir = Path(run_dir)
     _, _, attrs = load_run(run_dir, transient)
-    files = [plot_motions(run_dir, run_dir / "motions.png", transient),
+    sea = {name: float(attrs[f"waves_{name}"]) for name in ("Hs", "Tp", "gamma")}
+    files = [plot_wave_records([run_dir / "results.nc"], run_dir / "waves.png", sea),
+             plot_motions(run_dir, run_dir / "motions.png", transient),
              plot_tensions(run_dir, run_dir / "tensions.png", transient)]
     names = [n for n in _channels(run_dir) if n in MAIN_CHANNELS or n.startswith("tension_")]
     text = f"# {_label(attrs)}\n\nStatistics after t = {transient:g} s.\n\n"
