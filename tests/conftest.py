@@ -3,12 +3,23 @@
 from __future__ import annotations
 
 import sys
+import tempfile
 from pathlib import Path
 
 import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
+
+
+@pytest.fixture(scope="session", autouse=True)
+def _library_temp_files_below_basetemp(tmp_path_factory):
+    """Libraries' temporary files (fmpy's FMU extractions, left behind when a simulation fails)
+    go below pytest's base temporary directory, which pytest prunes, not into /tmp."""
+    previous = tempfile.tempdir
+    tempfile.tempdir = str(tmp_path_factory.mktemp("tmp"))
+    yield
+    tempfile.tempdir = previous
 
 
 @pytest.fixture(scope="session")
