@@ -7,7 +7,8 @@
 
 Each FMU is the pythonfmu adapter ``fmus/<name>/fmu.py`` with the ``fmus`` package bundled in its
 resources (see ``fmus/common/fmi/build.py``). An adapter may define ``build_resources(config)``
-returning ``(extra_resources, options)`` for a user configuration file (``--config``).
+returning ``(extra_resources, options)`` for a user configuration file (``--config``), and
+``variables(options)`` when its ports depend on those options (the mooring's coupled points).
 
 When all three FMUs are in build/fmus/, the system is written beside them for other FMI tools
 (docs/interop.md, ``fmus/common/fmi/system_files.py``): ``OspSystemStructure.xml`` with
