@@ -67,6 +67,7 @@ def run_cores(duration: float) -> tuple[float, np.ndarray]:
     h_state = hull.init(forces, eta_preview=w0.eta_preview)
     previous_forces = None
     p0, v0 = h_out_pos, np.zeros_like(h_out_pos)
+    current, current_key = None, None
     n = int(round(duration / DT))
     surge = np.empty(n)
     for k in range(n):
@@ -77,7 +78,9 @@ def run_cores(duration: float) -> tuple[float, np.ndarray]:
         h_state = hull.step(t, DT, HullInputs(eta_preview=w.eta_preview, current_depths=w.current_depths,
                                               current_speeds=w.current_speeds, fairlead_forces=sent), h_state)
         h_out = hull.outputs(h_state)
-        current = CurrentProfile.from_padded(w.current_depths, w.current_speeds)
+        key = (w.current_depths.tobytes(), w.current_speeds.tobytes())
+        if key != current_key:  # as the mooring adapter does: rebuild the profile only when it changes
+            current, current_key = CurrentProfile.from_padded(w.current_depths, w.current_speeds), key
         p1, v1 = h_out.fairlead_positions, h_out.fairlead_velocities
         m_state = mooring.step(t, DT, p0, v0, p1, v1, current, m_state)
         p0, v0 = p1, v1
@@ -103,6 +106,7 @@ def main() -> None:
         t_fmu = run_fmus(args.duration, Path(tmp) / "run")
         with h5py.File(Path(tmp) / "run" / "results.nc", "r") as f:
             surge_fmu = f["surge"][1:]  # the record starts with t = 0
+    run_cores(60.0)  # the cores' kernels load (or compile) on first use, here from the source tree
     t_core, surge_core = run_cores(args.duration)
     # both loops must do the same work for the ratio to mean anything
     surge_difference = float(np.max(np.abs(surge_fmu - surge_core)))
