@@ -3,9 +3,10 @@
 Every run is ``orchestrator.run.run(config)`` in a worker process (the FMUs are loaded inside the
 worker), writing ``<out>/runs/<case>-<waves>-seed<k>/results.nc`` and its ``summary.json`` (maxima,
 minima, means and standard deviations, total, slow-drift and wave-frequency, of surge, heave,
-pitch and every line tension after the transient). A run whose results are complete is skipped,
-so a sweep resumes where it stopped (its summary is remade from its results if missing or written
-by an earlier version); a failed run, or one on a worker that died, is retried. The combined
+pitch and every line tension after the transient). A run whose results are complete and of the
+same configuration is skipped, so a sweep resumes where it stopped (its summary is remade from its
+results if missing or written by an earlier version); a failed run, or one on a worker that died,
+is retried. The combined
 table goes to ``<out>/summary.nc`` and ``<out>/summary.csv``; extreme-value statistics to
 ``<out>/extremes.md`` (see :mod:`orchestrator.extremes`).
 
@@ -66,17 +67,33 @@ def summarise(run_dir: Path, transient: float = TRANSIENT) -> dict:
     return out
 
 
-def is_done(run_dir: Path) -> bool:
-    """A finished run: its results are complete (its summary can always be made from them)."""
+def is_done(run_dir: Path, config: RunConfig | None = None) -> bool:
+    """A finished run: its results are complete (its summary can always be made from them).
+
+    With ``config``, the results must also be of that configuration (all of it but where the
+    files are: ``out`` and ``fmu_dir``); results of another one (say an earlier ``--duration``)
+    are not done, and a warning names the fields that differ.
+    """
     if not (run_dir / "results.nc").exists():
         return False
     import h5netcdf
 
     try:
         with h5netcdf.File(run_dir / "results.nc", "r") as f:
-            return int(f.attrs.get("completed", 0)) == 1
-    except OSError:
+            if int(f.attrs.get("completed", 0)) != 1:
+                return False
+            recorded = f.attrs.get("config", "{}")
+    except Exception:  # noqa: BLE001 -- unreadable (a killed run's half-written file): not done
         return False
+    if config is None:
+        return True
+    ours, theirs = json.loads(config.to_json()), json.loads(recorded)
+    differ = sorted(k for k in ours.keys() | theirs.keys()
+                    if k not in ("out", "fmu_dir") and ours.get(k) != theirs.get(k))
+    if differ:
+        logger.warning("%s holds a run of another configuration (%s differ): it is run again",
+                       run_dir, ", ".join(differ))
+    return not differ
 
 
 def read_summary(run_dir: Path, transient: float = TRANSIENT) -> dict:
@@ -104,7 +121,7 @@ def run_one(config: RunConfig, transient: float = TRANSIENT) -> dict:
 
     _logging.getLogger("orchestrator").setLevel(_logging.WARNING)
     out = Path(config.out)
-    if not is_done(out):
+    if not is_done(out, config):
         (out / SUMMARY_FILE).unlink(missing_ok=True)
         run(config)
     return read_summary(out, transient)
@@ -121,7 +138,7 @@ def sweep(keys: list[RunKey], base: RunConfig, out: Path, scheduler: str | None 
     summaries: dict[RunKey, dict] = {}
     todo = []
     for key, config in configs.items():
-        if is_done(Path(config.out)):
+        if is_done(Path(config.out), config):
             summaries[key] = read_summary(Path(config.out), transient)
         else:
             todo.append(key)

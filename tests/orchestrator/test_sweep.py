@@ -5,6 +5,8 @@ import os
 import signal
 import threading
 import time
+from dataclasses import replace
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -30,13 +32,11 @@ def serial(fmu_set, tmp_path_factory):
     out = tmp_path_factory.mktemp("serial")
     keys = matrix(["gom"], ["random", "groups"], seeds=2)
     base = RunConfig(duration=DURATION, fmu_dir=fmu_set)
-    from dataclasses import replace
-
     return {k.name: run_one(replace(base, case=k.case, waves=k.waves, seed=k.seed, out=out / k.name), TRANSIENT)
             for k in keys}
 
 
-def test_two_worker_sweep_equals_serial_and_resumes(fmu_set, serial, tmp_path):
+def test_two_worker_sweep_equals_serial_and_resumes(fmu_set, serial, tmp_path, caplog):
     keys = matrix(["gom"], ["random", "groups"], seeds=2)
     base = RunConfig(duration=DURATION, fmu_dir=fmu_set)
     summaries = sweep(keys, base, tmp_path, workers=2, transient=TRANSIENT, progress=False)
@@ -55,6 +55,13 @@ def test_two_worker_sweep_equals_serial_and_resumes(fmu_set, serial, tmp_path):
     old.write_text(json.dumps(outdated))
     again = sweep(keys, base, tmp_path, workers=2, transient=TRANSIENT, progress=False)
     assert again == summaries
+    # results of another configuration do not count as done (the sweep would run them again)
+    first = keys[0]
+    done = replace(base, case=first.case, waves=first.waves, seed=first.seed, out=tmp_path / "runs" / first.name)
+    assert is_done(Path(done.out), done) and is_done(Path(done.out), replace(done, out=tmp_path / "elsewhere"))
+    with caplog.at_level("WARNING", logger="orchestrator.sweep"):
+        assert not is_done(Path(done.out), replace(done, duration=2 * DURATION))
+    assert "another configuration (duration differ)" in caplog.text
     assert stamps == {k.name: (tmp_path / "runs" / k.name / "results.nc").stat().st_mtime_ns for k in keys}
 
 
