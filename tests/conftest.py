@@ -46,6 +46,23 @@ def build_fmu(fmu_dir):
     return _build
 
 
+@pytest.fixture
+def open_fmu(tmp_path):
+    """``open_fmu(path, name)`` -> (an fmpy ``FMU2Slave`` of ``path``, not yet instantiated, and
+    ``{variable name: value reference}``); unpacked below this test's temporary directory."""
+    from fmpy import extract, read_model_description
+    from fmpy.fmi2 import FMU2Slave
+
+    def _open(path, name: str):
+        md = read_model_description(str(path))
+        unzipped = extract(str(path), unzipdir=tmp_path / f"unzipped_{name}")
+        fmu = FMU2Slave(guid=md.guid, unzipDirectory=str(unzipped), modelIdentifier=md.coSimulation.modelIdentifier,
+                        instanceName=name)
+        return fmu, {v.name: v.valueReference for v in md.modelVariables}
+
+    return _open
+
+
 class LogCapture:
     """An fmpy logger callback that keeps (status, message) pairs."""
 

@@ -114,15 +114,8 @@ def test_wrong_fairlead_count_is_refused(build_fmu, fmi_log, tmp_path):
     assert "'hull_file'" in fmi_log.text(min_status=3) and "12 fairleads" in fmi_log.text(min_status=3)
 
 
-def test_state_round_trip(build_fmu, hull_file):
-    from fmpy import extract, read_model_description
-    from fmpy.fmi2 import FMU2Slave
-
-    path = str(build_fmu("hull"))
-    md = read_model_description(path)
-    vr = {v.name: v.valueReference for v in md.modelVariables}
-    fmu = FMU2Slave(guid=md.guid, unzipDirectory=extract(path), modelIdentifier=md.coSimulation.modelIdentifier,
-                    instanceName="hull")
+def test_state_round_trip(build_fmu, open_fmu, hull_file):
+    fmu, vr = open_fmu(build_fmu("hull"), "hull")
     fmu.instantiate()
     fmu.setupExperiment(startTime=0.0)
     fmu.enterInitializationMode()
@@ -169,16 +162,9 @@ def test_build_with_user_hull_file(tmp_path, hull_file):
     assert res["heave"][-1] < 0.5  # it decays with the spar's heave period (~20 s)
 
 
-def test_outputs_valid_in_initialization_mode(build_fmu, hull_file):
+def test_outputs_valid_in_initialization_mode(build_fmu, open_fmu, hull_file):
     """Fairlead positions can be read in initialisation mode (libcosim reads them there)."""
-    from fmpy import extract, read_model_description
-    from fmpy.fmi2 import FMU2Slave
-
-    path = str(build_fmu("hull"))
-    md = read_model_description(path)
-    vr = {v.name: v.valueReference for v in md.modelVariables}
-    fmu = FMU2Slave(guid=md.guid, unzipDirectory=extract(path), modelIdentifier=md.coSimulation.modelIdentifier,
-                    instanceName="hull_init")
+    fmu, vr = open_fmu(build_fmu("hull"), "hull_init")
     fmu.instantiate()
     fmu.setupExperiment(startTime=0.0)
     fmu.enterInitializationMode()

@@ -6,8 +6,6 @@ from __future__ import annotations
 
 import numpy as np
 from fixtures_model import FAIRLEADS_12, spar_config, spar_db, write_spar_toml  # noqa: F401
-from fmpy import extract, read_model_description
-from fmpy.fmi2 import FMU2Slave
 
 from fmus.hull.core.model import HullInputs, HullModel
 from fmus.hull.core.parameters import HullParameters
@@ -17,17 +15,10 @@ DT, STOP = 0.2, 600.0
 WAVES = {"Hs": 3.96, "Tp": 9.0, "gamma": 2.0, "seed": 5, "wave_groups": False}
 
 
-def _open(path, name):
-    md = read_model_description(str(path))
-    fmu = FMU2Slave(guid=md.guid, unzipDirectory=extract(str(path)), modelIdentifier=md.coSimulation.modelIdentifier,
-                    instanceName=name)
-    return fmu, {v.name: v.valueReference for v in md.modelVariables}
-
-
-def test_gauss_seidel_coupling_timing(build_fmu, tmp_path, spar_db):  # noqa: F811
+def test_gauss_seidel_coupling_timing(build_fmu, open_fmu, tmp_path, spar_db):  # noqa: F811
     hull_file = write_spar_toml(tmp_path, fairleads=FAIRLEADS_12)
-    waves, wv = _open(build_fmu("waves"), "waves")
-    hull, hv = _open(build_fmu("hull"), "hull")
+    waves, wv = open_fmu(build_fmu("waves"), "waves")
+    hull, hv = open_fmu(build_fmu("hull"), "hull")
     for fmu in (waves, hull):
         fmu.instantiate()
         fmu.setupExperiment(startTime=0.0, stopTime=STOP)

@@ -39,15 +39,8 @@ def test_bad_parameter_is_an_fmi_error_naming_it(build_fmu, fmi_log, name, value
     assert f"'{name}'" in errors and "allowed" in errors
 
 
-def test_state_round_trip(build_fmu):
-    from fmpy import extract, read_model_description
-    from fmpy.fmi2 import FMU2Slave
-
-    path = str(build_fmu("waves"))
-    md = read_model_description(path)
-    vr = {v.name: v.valueReference for v in md.modelVariables}
-    fmu = FMU2Slave(guid=md.guid, unzipDirectory=extract(path), modelIdentifier=md.coSimulation.modelIdentifier,
-                    instanceName="w")
+def test_state_round_trip(build_fmu, open_fmu):
+    fmu, vr = open_fmu(build_fmu("waves"), "w")
     fmu.instantiate()
     fmu.setupExperiment(startTime=0.0, stopTime=400.0)
     fmu.enterInitializationMode()
@@ -76,16 +69,9 @@ def test_state_round_trip(build_fmu):
     np.testing.assert_array_equal(np.array(first), np.array(again))
 
 
-def test_outputs_are_valid_in_initialization_mode(build_fmu):
+def test_outputs_are_valid_in_initialization_mode(build_fmu, open_fmu):
     """FMI 2.0 initial unknowns: eta_preview and the current are readable before exitInitializationMode."""
-    from fmpy import extract, read_model_description
-    from fmpy.fmi2 import FMU2Slave
-
-    path = str(build_fmu("waves"))
-    md = read_model_description(path)
-    vr = {v.name: v.valueReference for v in md.modelVariables}
-    fmu = FMU2Slave(guid=md.guid, unzipDirectory=extract(path), modelIdentifier=md.coSimulation.modelIdentifier,
-                    instanceName="w")
+    fmu, vr = open_fmu(build_fmu("waves"), "w")
     fmu.instantiate()
     fmu.setupExperiment(startTime=0.0, stopTime=600.0)
     fmu.enterInitializationMode()
