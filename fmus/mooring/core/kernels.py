@@ -46,6 +46,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
+from fmus.mooring.core.blocks import add_blocks, drag_position_tangent
 from fmus.mooring.core.free_surface import wetted_fraction
 from fmus.mooring.core.seabed import contact
 from fmus.mooring.core.tension import LAW_CONSTANT, LAW_TABLE
@@ -200,7 +201,11 @@ def assemble_chain(c, ar, x, v, a, cur_d, cur_s, fu, fa, zeta, c_mass, c_damp, i
 def _elements(c, ar, x, v, a, cur_d, cur_s, fu, fa, zeta, c_mass, c_damp, inertia, tangent, lumped,
               res, diag, upper, lower, lo, last):
     """Element loads of chain ``c`` (elements lo..last-1): tension, mass, weight and buoyancy of the
-    wetted part, Froude-Krylov, drag."""
+    wetted part, Froude-Krylov, drag.
+
+    Written on scalars (no small work arrays: a store into ``res`` or the blocks could alias them
+    and forces reloads); every sum is taken in the order of the plain 3x3 loops it replaces.
+    """
     # Bind the arrays once: attribute access on the tuple costs reference counting per use.
     elem_length = ar.elem_length
     elem_type = ar.elem_type
@@ -223,15 +228,10 @@ def _elements(c, ar, x, v, a, cur_d, cur_s, fu, fa, zeta, c_mass, c_damp, inerti
     rho = env[ENV_RHO]
     g = env[ENV_G]
     drag_r = env[ENV_DRAG_R]
-    nv = np.empty(3)
-    nn = np.empty((3, 3))
-    blk = np.empty((3, 3))
-    pv = np.empty(3)
-    uv = np.empty(3)
-    dpm = np.empty((3, 3))
-    dfdu = np.empty((3, 3))
     wd = 0.5 if lumped else 1.0 / 3.0
     wo = 0.0 if lumped else 1.0 / 6.0
+    mass_tangent = tangent and c_mass != 0.0
+    n_cur = cur_d.shape[0]
     kin = False  # any wave acceleration on this stretch of nodes (else no Froude-Krylov work)
     for k in range(lo, last + 1):
         if fa[i0 + k, 0] != 0.0 or fa[i0 + k, 1] != 0.0 or fa[i0 + k, 2] != 0.0:
@@ -243,17 +243,39 @@ def _elements(c, ar, x, v, a, cur_d, cur_s, fu, fa, zeta, c_mass, c_damp, inerti
         ie = e0 + k
         t = elem_type[ie]
         l0 = elem_length[ie]
-        n0, n1, n2, length, ten, dten, force = axial(
-            x, v, ia, ib, l0, elem_ba[ie], type_law[t], type_coef, t, tab_x, tab_y,
-            type_tab_start[t], type_tab_len[t])
-        nv[0] = n0
-        nv[1] = n1
-        nv[2] = n2
-        for i in range(3):
-            res[k, i] -= force * nv[i]
-            res[k + 1, i] += force * nv[i]
-            for j in range(3):
-                nn[i, j] = nv[i] * nv[j]
+        # axial() and current_speed() (below) written out: slightly faster in this loop
+        d0 = x[ib, 0] - x[ia, 0]
+        d1 = x[ib, 1] - x[ia, 1]
+        d2 = x[ib, 2] - x[ia, 2]
+        length = np.sqrt(d0 * d0 + d1 * d1 + d2 * d2)
+        inv = 1.0 / length
+        n0 = d0 * inv
+        n1 = d1 * inv
+        n2 = d2 * inv
+        strain = length / l0 - 1.0
+        kind = type_law[t]
+        if strain <= 0.0:
+            ten = 0.0
+            dten = 0.0
+        elif kind == LAW_CONSTANT:
+            dten = type_coef[t, 1]
+            ten = dten * strain
+        else:
+            ten, dten = law_tension(strain, kind, type_coef, t, tab_x, tab_y, type_tab_start[t], type_tab_len[t])
+        rate = (n0 * (v[ib, 0] - v[ia, 0]) + n1 * (v[ib, 1] - v[ia, 1]) + n2 * (v[ib, 2] - v[ia, 2])) / l0
+        force = ten + elem_ba[ie] * rate
+        res[k, 0] -= force * n0
+        res[k + 1, 0] += force * n0
+        res[k, 1] -= force * n1
+        res[k + 1, 1] += force * n1
+        res[k, 2] -= force * n2
+        res[k + 1, 2] += force * n2
+        nn00 = n0 * n0
+        nn01 = n0 * n1
+        nn02 = n0 * n2
+        nn11 = n1 * n1
+        nn12 = n1 * n2
+        nn22 = n2 * n2
         diam = type_diam[t]
         area = 0.25 * np.pi * diam * diam
         wet, dwa, dwb = wetted_fraction(x[ia, 2], x[ib, 2], 0.5 * (zeta[ia] + zeta[ib]), 0.5 * diam, n2)
@@ -270,31 +292,39 @@ def _elements(c, ar, x, v, a, cur_d, cur_s, fu, fa, zeta, c_mass, c_damp, inerti
             lower[k, 2, 2] += ka
             diag[k + 1, 2, 2] += kb
         # mass tensor of the element: structural + added (normal and axial) of the wetted part
-        if inertia or (tangent and c_mass != 0.0):
+        if inertia or mass_tangent:
             ms = type_mass[t] * l0
             man = rho * area * type_ca[t] * l0 * wet
             mat = rho * area * type_caax[t] * l0 * wet
-            for i in range(3):
-                for j in range(3):
-                    blk[i, j] = (mat - man) * nn[i, j]
-                blk[i, i] += ms + man
+            dm = mat - man
+            md = ms + man
+            b00 = dm * nn00 + md
+            b01 = dm * nn01
+            b02 = dm * nn02
+            b11 = dm * nn11 + md
+            b12 = dm * nn12
+            b22 = dm * nn22 + md
             if inertia:
-                for i in range(3):
-                    sa = 0.0
-                    sb = 0.0
-                    for j in range(3):
-                        sa += blk[i, j] * (wd * a[ia, j] + wo * a[ib, j])
-                        sb += blk[i, j] * (wo * a[ia, j] + wd * a[ib, j])
-                    res[k, i] += sa
-                    res[k + 1, i] += sb
-            if tangent and c_mass != 0.0:
-                for i in range(3):
-                    for j in range(3):
-                        q = c_mass * blk[i, j]
-                        diag[k, i, j] += wd * q
-                        diag[k + 1, i, j] += wd * q
-                        upper[k, i, j] += wo * q
-                        lower[k, i, j] += wo * q
+                aa0 = wd * a[ia, 0] + wo * a[ib, 0]
+                aa1 = wd * a[ia, 1] + wo * a[ib, 1]
+                aa2 = wd * a[ia, 2] + wo * a[ib, 2]
+                ab0 = wo * a[ia, 0] + wd * a[ib, 0]
+                ab1 = wo * a[ia, 1] + wd * a[ib, 1]
+                ab2 = wo * a[ia, 2] + wd * a[ib, 2]
+                res[k, 0] += 0.0 + b00 * aa0 + b01 * aa1 + b02 * aa2
+                res[k + 1, 0] += 0.0 + b00 * ab0 + b01 * ab1 + b02 * ab2
+                res[k, 1] += 0.0 + b01 * aa0 + b11 * aa1 + b12 * aa2
+                res[k + 1, 1] += 0.0 + b01 * ab0 + b11 * ab1 + b12 * ab2
+                res[k, 2] += 0.0 + b02 * aa0 + b12 * aa1 + b22 * aa2
+                res[k + 1, 2] += 0.0 + b02 * ab0 + b12 * ab1 + b22 * ab2
+            if mass_tangent:
+                q00 = c_mass * b00
+                q01 = c_mass * b01
+                q02 = c_mass * b02
+                q11 = c_mass * b11
+                q12 = c_mass * b12
+                q22 = c_mass * b22
+                add_blocks(diag, upper, lower, k, q00, q01, q02, q01, q11, q12, q02, q12, q22, wd, wd, wo, wo)
         if wet > 0.0 and kin:
             # Froude-Krylov and added mass of the wave acceleration, normal (1 + Ca) and axial
             # (1 + CaAx), lumped at the nodes as MoorDyn
@@ -304,9 +334,13 @@ def _elements(c, ar, x, v, a, cur_d, cur_s, fu, fa, zeta, c_mass, c_damp, inerti
             for side in range(2):
                 node = ia if side == 0 else ib
                 row = k if side == 0 else k + 1
-                an = fa[node, 0] * n0 + fa[node, 1] * n1 + fa[node, 2] * n2
-                for i in range(3):
-                    res[row, i] -= cn * (fa[node, i] - an * nv[i]) + ct * an * nv[i]
+                g0 = fa[node, 0]
+                g1 = fa[node, 1]
+                g2 = fa[node, 2]
+                an = g0 * n0 + g1 * n1 + g2 * n2
+                res[row, 0] -= cn * (g0 - an * n0) + ct * an * n0
+                res[row, 1] -= cn * (g1 - an * n1) + ct * an * n1
+                res[row, 2] -= cn * (g2 - an * n2) + ct * an * n2
         if tangent:
             # d(force n)/dx2 = n (dforce/dx21)^T + force P / l, P = I - n n^T; dforce/dx21 holds
             # the elastic part dT/de n / L and the damping part BA P (v2 - v1) / (L l)
@@ -318,18 +352,15 @@ def _elements(c, ar, x, v, a, cur_d, cur_s, fu, fa, zeta, c_mass, c_damp, inerti
             vr2 = v[ib, 2] - v[ia, 2]
             vn = vr0 * n0 + vr1 * n1 + vr2 * n2
             cb = ba / (l0 * length)
-            pv[0] = cb * (vr0 - vn * n0)
-            pv[1] = cb * (vr1 - vn * n1)
-            pv[2] = cb * (vr2 - vn * n2)
-            for i in range(3):
-                for j in range(3):
-                    q = (kax - kgeo) * nn[i, j] + nv[i] * pv[j]
-                    if i == j:
-                        q += kgeo
-                    diag[k, i, j] += q
-                    diag[k + 1, i, j] += q
-                    upper[k, i, j] -= q
-                    lower[k, i, j] -= q
+            p0 = cb * (vr0 - vn * n0)
+            p1 = cb * (vr1 - vn * n1)
+            p2 = cb * (vr2 - vn * n2)
+            kk = kax - kgeo
+            add_blocks(diag, upper, lower, k,
+                        kk * nn00 + n0 * p0 + kgeo, kk * nn01 + n0 * p1, kk * nn02 + n0 * p2,
+                        kk * nn01 + n1 * p0, kk * nn11 + n1 * p1 + kgeo, kk * nn12 + n1 * p2,
+                        kk * nn02 + n2 * p0, kk * nn12 + n2 * p1, kk * nn22 + n2 * p2 + kgeo,
+                        1.0, 1.0, -1.0, -1.0)
         # Morison drag at two Gauss points, per metre of unstretched length, on the wetted part
         kn = 0.5 * rho * diam * type_cd[t] * wet
         kt = 0.5 * rho * np.pi * diam * type_cdax[t] * wet
@@ -341,67 +372,70 @@ def _elements(c, ar, x, v, a, cur_d, cur_s, fu, fa, zeta, c_mass, c_damp, inerti
             h1 = 0.5 * (1.0 - r)
             h2 = 0.5 * (1.0 + r)
             zg = h1 * x[ia, 2] + h2 * x[ib, 2]
-            ucur, dudz = current_speed(zg, cur_d, cur_s)
-            uv[0] = ucur + h1 * fu[ia, 0] + h2 * fu[ib, 0] - (h1 * v[ia, 0] + h2 * v[ib, 0])
-            uv[1] = h1 * fu[ia, 1] + h2 * fu[ib, 1] - (h1 * v[ia, 1] + h2 * v[ib, 1])
-            uv[2] = h1 * fu[ia, 2] + h2 * fu[ib, 2] - (h1 * v[ia, 2] + h2 * v[ib, 2])
-            un = uv[0] * n0 + uv[1] * n1 + uv[2] * n2
-            for i in range(3):
-                pv[i] = uv[i] - un * nv[i]
-            pmag = np.sqrt(pv[0] * pv[0] + pv[1] * pv[1] + pv[2] * pv[2])
+            depth = -zg  # current_speed(zg, cur_d, cur_s)
+            if depth <= cur_d[0]:
+                ucur = cur_s[0]
+                dudz = 0.0
+            elif depth >= cur_d[n_cur - 1]:
+                ucur = cur_s[n_cur - 1]
+                dudz = 0.0
+            else:
+                j = 0
+                while cur_d[j + 1] < depth:
+                    j += 1
+                span = cur_d[j + 1] - cur_d[j]
+                if span <= 0.0:
+                    ucur = cur_s[j + 1]
+                    dudz = 0.0
+                else:
+                    slope = (cur_s[j + 1] - cur_s[j]) / span
+                    ucur = cur_s[j] + slope * (depth - cur_d[j])
+                    dudz = -slope
+            u0 = ucur + h1 * fu[ia, 0] + h2 * fu[ib, 0] - (h1 * v[ia, 0] + h2 * v[ib, 0])
+            u1 = h1 * fu[ia, 1] + h2 * fu[ib, 1] - (h1 * v[ia, 1] + h2 * v[ib, 1])
+            u2 = h1 * fu[ia, 2] + h2 * fu[ib, 2] - (h1 * v[ia, 2] + h2 * v[ib, 2])
+            un = u0 * n0 + u1 * n1 + u2 * n2
+            p0 = u0 - un * n0
+            p1 = u1 - un * n1
+            p2 = u2 - un * n2
+            pmag = np.sqrt(p0 * p0 + p1 * p1 + p2 * p2)
             aun = abs(un)
-            for i in range(3):
-                fi = kn * pmag * pv[i] + kt * aun * un * nv[i]
-                res[k, i] -= h1 * w * fi
-                res[k + 1, i] -= h2 * w * fi
+            f0 = kn * pmag * p0 + kt * aun * un * n0
+            f1 = kn * pmag * p1 + kt * aun * un * n1
+            f2 = kn * pmag * p2 + kt * aun * un * n2
+            res[k, 0] -= h1 * w * f0
+            res[k + 1, 0] -= h2 * w * f0
+            res[k, 1] -= h1 * w * f1
+            res[k + 1, 1] -= h2 * w * f1
+            res[k, 2] -= h1 * w * f2
+            res[k + 1, 2] -= h2 * w * f2
             if not tangent:
                 continue
             # df/du = kn Dp P + 2 kt |un| n n^T with Dp = |up| I + up up^T / |up|
             ipm = 1.0 / pmag if pmag > 0.0 else 0.0
-            for i in range(3):
-                for j in range(3):
-                    dp = pv[i] * pv[j] * ipm
-                    if i == j:
-                        dp += pmag
-                    dpm[i, j] = dp
-                    q = dp - pmag * nn[i, j]  # Dp P (pv is normal to n)
-                    dfdu[i, j] = kn * q + 2.0 * kt * aun * nn[i, j]
+            dp00 = p0 * p0 * ipm + pmag
+            dp01 = p0 * p1 * ipm
+            dp02 = p0 * p2 * ipm
+            dp11 = p1 * p1 * ipm + pmag
+            dp12 = p1 * p2 * ipm
+            dp22 = p2 * p2 * ipm + pmag
+            ka = 2.0 * kt * aun
+            d00 = kn * (dp00 - pmag * nn00) + ka * nn00  # Dp P (pv is normal to n)
+            d01 = kn * (dp01 - pmag * nn01) + ka * nn01
+            d02 = kn * (dp02 - pmag * nn02) + ka * nn02
+            d11 = kn * (dp11 - pmag * nn11) + ka * nn11
+            d12 = kn * (dp12 - pmag * nn12) + ka * nn12
+            d22 = kn * (dp22 - pmag * nn22) + ka * nn22
             if c_damp != 0.0:  # velocity: du/dv_a = -h_a I
                 s11 = c_damp * w * h1 * h1
                 s22 = c_damp * w * h2 * h2
                 s12 = c_damp * w * h1 * h2
-                for i in range(3):
-                    for j in range(3):
-                        q = dfdu[i, j]
-                        diag[k, i, j] += s11 * q
-                        diag[k + 1, i, j] += s22 * q
-                        upper[k, i, j] += s12 * q
-                        lower[k, i, j] += s12 * q
+                add_blocks(diag, upper, lower, k, d00, d01, d02, d01, d11, d12, d02, d12, d22, s11, s22, s12, s12)
             if c_mass != 0.0:
                 # dynamics: the position dependence of the drag is negligible next to M / (beta h^2)
                 continue
-            # position: through the direction, dn = P dx21 / l, and the current, du = U' e_x dz
-            # df/dn = -kn (un Dp + |up| n u^T) + kt (2 |un| n u^T + |un| un I)
-            for i in range(3):
-                bn = 0.0
-                for j in range(3):
-                    q = -kn * (un * dpm[i, j] + pmag * nv[i] * uv[j]) + 2.0 * kt * aun * nv[i] * uv[j]
-                    if i == j:
-                        q += kt * aun * un
-                    blk[i, j] = q
-                    bn += q * nv[j]
-                for j in range(3):
-                    dpm[i, j] = (blk[i, j] - bn * nv[j]) / length  # A = df/dn P / l
-            for i in range(3):
-                bz = dfdu[i, 0] * dudz
-                for j in range(3):
-                    a_ij = dpm[i, j]
-                    za = h1 * bz if j == 2 else 0.0
-                    zb = h2 * bz if j == 2 else 0.0
-                    diag[k, i, j] -= h1 * w * (-a_ij + za)
-                    upper[k, i, j] -= h1 * w * (a_ij + zb)
-                    lower[k, i, j] -= h2 * w * (-a_ij + za)
-                    diag[k + 1, i, j] -= h2 * w * (a_ij + zb)
+            drag_position_tangent(diag, upper, lower, k, n0, n1, n2, u0, u1, u2, un, pmag, aun, kn, kt, length,
+                                  h1, h2, w, dudz, dp00, dp01, dp02, dp11, dp12, dp22, d00, d01, d02)
 
 
 @njit(cache=True)
@@ -427,8 +461,7 @@ def _nodes(i0, ar, x, v, a, cur_d, cur_s, fu, c_mass, c_damp, inertia, tangent, 
     bed_z = ar.bed_z
     flat = ar.bed_flat
     bed_top = env[ENV_BEDTOP]
-    pv = np.empty(3)
-    nbuf = np.empty(4)
+    nbuf = np.empty(0)  # the seabed's height and normal, allocated at the first node near it
     for k in range(lo, last + 1):
         i = i0 + k
         pm = node_point_mass[i]
@@ -446,6 +479,7 @@ def _nodes(i0, ar, x, v, a, cur_d, cur_s, fu, c_mass, c_damp, inertia, tangent, 
         cda = node_point_cda[i]
         if cda != 0.0:
             ucur, dudz = current_speed(x[i, 2], cur_d, cur_s)
+            pv = np.empty(3)  # (points with drag only)
             pv[0] = ucur + fu[i, 0] - v[i, 0]
             pv[1] = fu[i, 1] - v[i, 1]
             pv[2] = fu[i, 2] - v[i, 2]
@@ -465,6 +499,8 @@ def _nodes(i0, ar, x, v, a, cur_d, cur_s, fu, c_mass, c_damp, inertia, tangent, 
                                 dq += umag
                             diag[k, p, q] += c_damp * 0.5 * rho * cda * dq
         if x[i, 2] < bed_top:
+            if nbuf.size == 0:
+                nbuf = np.empty(4)
             contact(x, v, i, k, node_contact[i], bed_x, bed_y, bed_z, flat, depth, kbot, cbot, mu, fricdamp,
                     fricscale, smoothing, c_damp, tangent, res, diag, nbuf)
 

@@ -303,6 +303,22 @@ def fir_field(taps, lo, hi, buffer, decimation, out):
         samples[j] = buffer[j * decimation]
     n_ch = taps.shape[1]
     for p in range(taps.shape[0]):
+        if n_ch == 4:  # the four channels of a field point at once (four independent sums, same order)
+            a0 = 0.0
+            a1 = 0.0
+            a2 = 0.0
+            a3 = 0.0
+            for j in range(lo[p], hi[p]):
+                s = samples[j]
+                a0 += taps[p, 0, j] * s
+                a1 += taps[p, 1, j] * s
+                a2 += taps[p, 2, j] * s
+                a3 += taps[p, 3, j] * s
+            out[p, 0] = a0
+            out[p, 1] = a1
+            out[p, 2] = a2
+            out[p, 3] = a3
+            continue
         for c in range(n_ch):
             acc = 0.0
             for j in range(lo[p], hi[p]):
