@@ -313,7 +313,7 @@ class DdmsMooring(DdmsSlave):
         real = self.io.real
         for index in (self._pos, self._vel):
             values = real[index]
-            if not np.all(np.isfinite(values)):
+            if not math.isfinite(values.sum()) and not np.all(np.isfinite(values)):  # finite sum: finite values
                 vr = index[int(np.argmax(~np.isfinite(values)))]
                 raise ParameterError(self.io.table[vr].name, float(real[vr]), "a finite number")
         return real[self._pos].reshape(self.n, 3), real[self._vel].reshape(self.n, 3)

@@ -8,6 +8,7 @@ kernels and their inputs are unchanged, so the results are the same bits.
 
 from __future__ import annotations
 
+import numpy as np
 from numba import njit
 
 from fmus.mooring.core.integrator import STATUS_OK, advance, end_reactions
@@ -49,3 +50,35 @@ def advance_and_measure(ar, x, v, a, span, h_next, h_max, h_min, p0, v0, p1, v1,
     over = line_extremes(ar, x, v, n_lines, s_ratio, s_elem, t_ratio, t_elem, strain, force)
     end_reactions(ar, x, v, cur_d, cur_s, fu, fa, zeta, ends)
     return status, cluster, tau, over
+
+
+@njit(cache=True)
+def scatter_end_forces(ends, end_cp, end_slot, anchor_cp, anchor_slot, force, anchor):
+    """Fairlead forces and anchor tensions from the chain-end reactions (np.add.at / np.fmax.at, same order).
+
+    Parameters
+    ----------
+    ends : ndarray, shape (2 n_chains, 3)
+        Force of each chain on its start (slot 2c) and end point (slot 2c + 1) [N].
+    end_cp, end_slot : ndarray (int64)
+        Coupled point and slot of every chain end at a coupled point.
+    anchor_cp, anchor_slot : ndarray (int64)
+        Coupled point and anchor-end slot of every chain from a coupled point to a Fixed point.
+    force : ndarray, shape (n_coupled, 3)
+        Output: the sum of the chain-end forces at each coupled point [N].
+    anchor : ndarray, shape (n_coupled,)
+        Output: the largest anchor-load magnitude of the lines from each coupled point [N], NaN if none.
+    """
+    for k in range(force.shape[0]):
+        anchor[k] = np.nan
+        for j in range(3):
+            force[k, j] = 0.0
+    for i in range(end_cp.shape[0]):
+        for j in range(3):
+            force[end_cp[i], j] += ends[end_slot[i], j]
+    for i in range(anchor_cp.shape[0]):
+        e = ends[anchor_slot[i]]
+        load = np.sqrt((e[0] * e[0] + e[2] * e[2]) + e[1] * e[1])  # numpy einsum's order (same bits)
+        k = anchor_cp[i]
+        if np.isnan(anchor[k]) or load > anchor[k]:
+            anchor[k] = load

@@ -16,6 +16,7 @@ Coupled points are indexed in file order (``system.coupled_points``).
 from __future__ import annotations
 
 import logging
+import math
 
 import numpy as np
 
@@ -36,7 +37,7 @@ from fmus.mooring.core.integrator import (
 from fmus.mooring.core.kernels import ENV_DRAG_R, ENV_SMOOTH, GAUSS_R, NODES_R, element_forces
 from fmus.mooring.core.kinematics_grid import empty_grid
 from fmus.mooring.core.limits import JUMP_FRACTION, FairleadJumpError, line_extremes
-from fmus.mooring.core.macro_step import advance_and_measure
+from fmus.mooring.core.macro_step import advance_and_measure, scatter_end_forces
 from fmus.mooring.core.state import MooringOutputs, MooringState
 from fmus.mooring.core.system import MooringSystem, PointKind
 from fmus.mooring.core.topology import build_topology
@@ -150,6 +151,7 @@ class MooringModel:
         self._state_work = state_work(self.n_nodes)
         self._chain_ends = self._end_table()
         self._jump_limit = self._jump_limits()
+        self._jump_limit_sq = self._jump_limit**2 * (1.0 + 1e-12)  # the exact test runs near the limit
         self.wave_params: WaveKinematicsParameters | None = None  # set by use_wave_kinematics
         self.waves: WaveKinematics | None = None  # built at the first step (it needs the step size)
         self._rest: np.ndarray | None = None
@@ -157,6 +159,7 @@ class MooringModel:
         self._no_field = (np.zeros((2, 4)), np.zeros((2, 2)))
         n_lines = len(system.lines)
         self._ends: tuple[MooringState, np.ndarray] | None = None  # (state, its end reactions) of the last step
+        self._current_cache: tuple | None = None  # (profile, depths, speeds) of the last step
         self._extreme_buffers = (np.zeros(n_lines), np.zeros(n_lines, dtype=np.int64), np.zeros(n_lines),
                                  np.zeros(n_lines, dtype=np.int64), np.zeros(self.arrays.elem_length.shape[0]),
                                  np.zeros(self.arrays.elem_length.shape[0]))
@@ -234,17 +237,22 @@ class MooringModel:
         arr = np.asarray(value, dtype=float)
         if arr.shape != (self.n_coupled, 3):
             raise ParameterError(name, arr.shape, f"an array of shape ({self.n_coupled}, 3)")
-        if not np.all(np.isfinite(arr)):
+        # a finite sum means finite values (the per-value check runs only when it is not)
+        if not math.isfinite(arr.sum()) and not np.all(np.isfinite(arr)):
             bad = int(np.argwhere(~np.isfinite(arr))[0][0])
             raise ParameterError(name, arr[bad].tolist(), f"finite values (coupled point {self.coupled_ids[bad]})")
         return np.ascontiguousarray(arr)
 
-    @staticmethod
-    def _current_arrays(current: CurrentProfile | None) -> tuple[np.ndarray, np.ndarray]:
-        if current is None:
-            current = CurrentProfile.none()
-        return (np.ascontiguousarray(current.depths, dtype=float),
-                np.ascontiguousarray(current.speeds, dtype=float))
+    def _current_arrays(self, current: CurrentProfile | None) -> tuple[np.ndarray, np.ndarray]:
+        """Depths and speeds of ``current`` (no current: one zero node), kept for the profile object in
+        effect (a profile is immutable: a frozen dataclass whose arrays are its own)."""
+        cached = self._current_cache
+        if cached is not None and cached[0] is current:
+            return cached[1], cached[2]
+        profile = CurrentProfile.none() if current is None else current
+        arrays = (np.ascontiguousarray(profile.depths, dtype=float), np.ascontiguousarray(profile.speeds, dtype=float))
+        self._current_cache = (current, *arrays)
+        return arrays
 
     def _place_ends(self, x: np.ndarray, coupled: np.ndarray) -> None:
         ar = self.arrays
@@ -382,7 +390,10 @@ class MooringModel:
         return self.waves
 
     def _check_jump(self, t: float, dt: float, pos0: np.ndarray, pos1: np.ndarray) -> None:
-        jump = np.linalg.norm(pos1 - pos0, axis=1)
+        d = pos1 - pos0
+        if not np.any(np.einsum("ij,ij->i", d, d) > self._jump_limit_sq):
+            return
+        jump = np.linalg.norm(d, axis=1)
         bad = np.flatnonzero(jump > self._jump_limit)
         if bad.size:
             k = int(bad[0])
@@ -491,7 +502,7 @@ class MooringModel:
         if any_over is None:
             any_over = line_extremes(self.arrays, state.positions, state.velocities, len(self.system.lines), s_ratio,
                                      s_elem, t_ratio, t_elem, strain, force)
-        if not any_over and not state.overload_active.any():
+        if not any_over and not np.count_nonzero(state.overload_active):
             return state
         over = (s_ratio > 1.0) | (t_ratio > 1.0)
         ar = self.arrays
@@ -530,14 +541,15 @@ class MooringModel:
 
     def outputs(self, state: MooringState) -> MooringOutputs:
         """Fairlead forces, tensions, anchor tensions and overload flags at ``state`` (does not change it)."""
-        ends = self.chain_end_forces(state).reshape(-1, 3)
+        if self._ends is not None and self._ends[0] is state:  # measured by the step that made it
+            ends = self._ends[1].reshape(-1, 3)
+        else:
+            ends = self.chain_end_forces(state).reshape(-1, 3)
         table = self._chain_ends
-        force = np.zeros((self.n_coupled, 3))
-        np.add.at(force, table["end_cp"], ends[table["end_slot"]])
-        anchor = np.full(self.n_coupled, np.nan)
-        if table["anchor_slot"].size:
-            load = ends[table["anchor_slot"]]
-            np.fmax.at(anchor, table["anchor_cp"], np.sqrt(np.einsum("ij,ij->i", load, load)))
+        force = np.empty((self.n_coupled, 3))
+        anchor = np.empty(self.n_coupled)
+        scatter_end_forces(ends, table["end_cp"], table["end_slot"], table["anchor_cp"], table["anchor_slot"], force,
+                           anchor)
         return MooringOutputs(fairlead_force=force, tension=np.sqrt(np.einsum("ij,ij->i", force, force)),
                               anchor_tension=anchor, overload=state.overload.copy())
 
