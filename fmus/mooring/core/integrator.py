@@ -27,22 +27,27 @@ from __future__ import annotations
 import numpy as np
 from numba import njit, prange
 
-from fmus.mooring.core.kernels import ENV_BEDTOP, ENV_DEPTH, ENV_G, ENV_RHO, ENV_SMOOTH, assemble_chain
+from fmus.mooring.core.kernels import ENV_G, ENV_RHO, assemble_chain
 from fmus.mooring.core.kinematics_grid import META_ON, node_kinematics
-from fmus.mooring.core.newton import assemble_cluster, chord_solve, residual_cluster, solve_cluster
-from fmus.mooring.core.seafloor import seabed_at
+from fmus.mooring.core.newton import assemble_cluster, solve_cluster
+from fmus.mooring.core.substep import (
+    STATUS_NO_CONVERGENCE,
+    STATUS_NOT_FINITE,
+    STATUS_OK,
+    STATUS_SINGULAR,
+    STATUS_STEP_TOO_SMALL,
+    newton_substep,
+)
 from fmus.mooring.core.topology import NODE_COUPLED, NODE_FIXED, NODE_FREE
+
+__all__ = ["STATUS_NO_CONVERGENCE", "STATUS_NOT_FINITE", "STATUS_OK", "STATUS_SINGULAR", "STATUS_STEP_TOO_SMALL",
+           "advance", "end_reactions", "hermite", "state_work", "static_solve", "work_arrays"]
 
 # The clusters' loop is written for prange but compiled serial (parallel=False): with numba's TBB
 # layer (chosen when libtbb is installed, as for Ecos) a process spun for ever at exit, and the
 # workqueue layer aborts when a host steps two mooring instances from two threads; the serial
 # loop gives the same bits (tests/mooring/test_parallel.py) and was as fast on this shared machine.
 
-STATUS_OK = 0
-STATUS_NO_CONVERGENCE = 1
-STATUS_SINGULAR = 2
-STATUS_NOT_FINITE = 3
-STATUS_STEP_TOO_SMALL = 4
 
 
 @njit(cache=True)
@@ -118,148 +123,6 @@ def _prescribe(ar, lo, hi, x, v, a, cp_x, cp_v, cp_a):
             for j in range(3):
                 v[i, j] = 0.0
                 a[i, j] = 0.0
-
-
-@njit(cache=True)
-def _newmark_update(ar, lo, hi, x, v, a, xn, vn, an, h, beta, gamma):
-    c_mass = 1.0 / (beta * h * h)
-    for i in range(lo, hi):
-        if ar.node_kind[i] == NODE_FREE:
-            for j in range(3):
-                acc = (x[i, j] - xn[i, j] - h * vn[i, j]) * c_mass - (0.5 / beta - 1.0) * an[i, j]
-                a[i, j] = acc
-                v[i, j] = vn[i, j] + h * ((1.0 - gamma) * an[i, j] + gamma * acc)
-
-
-@njit(cache=True)
-def _penetration(ar, px, py, pz, nbuf):
-    """Penetration of a point into the seabed along its normal [m] (negative above it)."""
-    if ar.bed_flat:
-        return -ar.env[ENV_DEPTH] - pz
-    seabed_at(ar.bed_x, ar.bed_y, ar.bed_z, px, py, nbuf)
-    return (nbuf[0] - pz) * nbuf[3]
-
-
-@njit(cache=True)
-def _landing(ar, x, dx, i, scale, smoothing, nbuf):
-    """Fraction of node i's Newton step to take: a node above the seabed whose step would take it
-    beyond the smoothed contact onset lands in its middle instead (the active-set cycling of a
-    stiff, damped contact is avoided; the converged solution is unchanged)."""
-    if smoothing <= 0.0:
-        return 1.0
-    before = _penetration(ar, x[i, 0], x[i, 1], x[i, 2], nbuf)
-    if before > 0.0:
-        return 1.0
-    after = _penetration(ar, x[i, 0] + scale * dx[i, 0], x[i, 1] + scale * dx[i, 1], x[i, 2] + scale * dx[i, 2],
-                         nbuf)
-    if after <= smoothing:
-        return 1.0
-    return (0.5 * smoothing - before) / (after - before)
-
-
-@njit(cache=True)
-def _evaluate(ar, q, lo, hi, x, v, a, xn, vn, an, xe, ve, ae, af, am, cur_d, cur_s, fu, fa, zeta, c_mass, c_damp,
-              lumped, tangent, res, diag, upper, lower):
-    """Residual (and with ``tangent`` the constrained tangent) of cluster ``q`` at its alpha-method state."""
-    if af == 0.0 and am == 0.0:  # Newmark: the equation at the end of the sub-step
-        xs, vs, acs = x, v, a
-    else:
-        for i in range(lo, hi):
-            for j in range(3):
-                xe[i, j] = (1.0 - af) * x[i, j] + af * xn[i, j]
-                ve[i, j] = (1.0 - af) * v[i, j] + af * vn[i, j]
-                ae[i, j] = (1.0 - am) * a[i, j] + am * an[i, j]
-        xs, vs, acs = xe, ve, ae
-    if tangent:
-        assemble_cluster(ar, q, xs, vs, acs, cur_d, cur_s, fu, fa, zeta, c_mass, c_damp, True, lumped, 0.0,
-                         res, diag, upper, lower)
-    else:
-        residual_cluster(ar, q, xs, vs, acs, cur_d, cur_s, fu, fa, zeta, lumped, res, diag)
-
-
-@njit(cache=True)
-def _apply(ar, lo, hi, x, dx, scale, bed_top, smoothing, nbuf):
-    """x += scale dx at the free nodes (touch-downs land in the smoothed onset); the largest step."""
-    dmax = 0.0
-    for i in range(lo, hi):
-        if ar.node_kind[i] == NODE_FREE:
-            f = scale
-            if x[i, 2] + f * dx[i, 2] < bed_top:  # touch-down: land in the smoothed onset, not beyond
-                f = scale * _landing(ar, x, dx, i, scale, smoothing, nbuf)
-            for j in range(3):
-                step = dx[i, j] * f
-                x[i, j] += step
-                dmax = max(dmax, abs(step))
-    return dmax
-
-
-@njit(cache=True)
-def _substep(ar, q, lo, hi, x, v, a, xn, vn, an, xe, ve, ae, h, cur_d, cur_s, fu, fa, zeta, am, af, beta, gamma,
-             lumped, xtol, max_iter, work_arrays, iterations):
-    """Newton iterations of one sub-step of cluster ``q`` (prescribed nodes already set in x, v, a).
-
-    After each Newton correction of a cluster without junctions the new residual is solved with
-    the factors already computed (a chord step, no new tangent): if that correction is below
-    ``xtol`` it is taken and the sub-step has converged, at the cost of a residual instead of a
-    second tangent and factorisation. Returns the status.
-    """
-    res, diag, upper, lower, dx, ys, ye, work, col, tmp = work_arrays
-    node_kind = ar.node_kind
-    bed_top = ar.env[ENV_BEDTOP]
-    smoothing = ar.env[ENV_SMOOTH]
-    nbuf = np.empty(4)
-    c_mass = (1.0 - am) / ((1.0 - af) * beta * h * h)
-    c_damp = gamma / (beta * h)
-    chord = ar.junction_ptr[q + 1] == ar.junction_ptr[q]
-    for i in range(lo, hi):
-        if node_kind[i] == NODE_FREE:
-            for j in range(3):
-                x[i, j] = xn[i, j] + h * vn[i, j] + 0.5 * h * h * an[i, j]
-    d1 = np.inf  # corrections of the last three iterations (stagnation: an active-set cycle at the seabed or
-    d2 = np.inf  # of a segment going slack and taut)
-    d3 = np.inf
-    relax = 1.0  # fraction of the Newton correction taken (halved each time the iterations stagnate)
-    since = 0
-    for _ in range(max_iter):
-        iterations[0] += 1
-        _newmark_update(ar, lo, hi, x, v, a, xn, vn, an, h, beta, gamma)
-        _evaluate(ar, q, lo, hi, x, v, a, xn, vn, an, xe, ve, ae, af, am, cur_d, cur_s, fu, fa, zeta, c_mass,
-                  c_damp, lumped, True, res, diag, upper, lower)
-        if not solve_cluster(ar, q, res, diag, upper, lower, dx, ys, ye, work, col, tmp):
-            return STATUS_SINGULAR
-        scale = relax / (1.0 - af)
-        dmax = _apply(ar, lo, hi, x, dx, scale, bed_top, smoothing, nbuf)
-        if not np.isfinite(dmax):
-            return STATUS_NOT_FINITE
-        if dmax < xtol * relax:
-            _newmark_update(ar, lo, hi, x, v, a, xn, vn, an, h, beta, gamma)
-            return STATUS_OK
-        if chord and relax == 1.0:
-            _newmark_update(ar, lo, hi, x, v, a, xn, vn, an, h, beta, gamma)
-            _evaluate(ar, q, lo, hi, x, v, a, xn, vn, an, xe, ve, ae, af, am, cur_d, cur_s, fu, fa, zeta, c_mass,
-                      c_damp, lumped, False, res, diag, upper, lower)
-            chord_solve(ar, q, res, diag, upper, lower, dx)
-            dchord = 0.0
-            for i in range(lo, hi):
-                if node_kind[i] == NODE_FREE:
-                    for j in range(3):
-                        dchord = max(dchord, abs(dx[i, j]) * scale)
-            if dchord < xtol:
-                _apply(ar, lo, hi, x, dx, scale, bed_top, smoothing, nbuf)
-                _newmark_update(ar, lo, hi, x, v, a, xn, vn, an, h, beta, gamma)
-                return STATUS_OK
-        since += 1
-        if since >= 5 and dmax > 0.5 * d3:  # no progress over three iterations: relax the corrections
-            if relax < 0.2:
-                return STATUS_NO_CONVERGENCE  # a smaller sub-step will do
-            relax *= 0.5
-            since = 0
-            d1 = d2 = d3 = np.inf
-            continue
-        d3 = d2
-        d2 = d1
-        d1 = dmax
-    return STATUS_NO_CONVERGENCE
 
 
 @njit(cache=True)
@@ -355,8 +218,8 @@ def _advance_cluster(ar, q, x, v, a, span, h_next, h_max, h_min, p0, v0, p1, v1,
                     xe[i, j] = xn[i, j] + (h - af * h) * vn[i, j]
             node_kinematics(wg, f0, f1, s0, s1, te / span, span, ramp, xe, lo, hi, fu, fa, zeta)
         it[0] = 0
-        status = _substep(ar, q, lo, hi, x, v, a, xn, vn, an, xe, ve, ae, h, cur_d, cur_s, fu, fa, zeta, am, af,
-                          beta, gamma, lumped, xtol, max_iter, own_work, it)
+        status = newton_substep(ar, q, lo, hi, x, v, a, xn, vn, an, xe, ve, ae, h, cur_d, cur_s, fu, fa, zeta, am,
+                                af, beta, gamma, lumped, xtol, max_iter, own_work, it)
         counters[q, 0] += it[0]
         if status != STATUS_OK:
             counters[q, 3] += 1
