@@ -62,7 +62,13 @@ def design_grid(band_max: float, t_span: float) -> np.ndarray:
     return np.linspace(0.0, band_max, int(np.ceil(band_max / dw)) + 1)
 
 
-def impulse_responses(omega: np.ndarray, transfer: np.ndarray, tau: np.ndarray) -> np.ndarray:
+def fourier_basis(omega: np.ndarray, tau: np.ndarray) -> np.ndarray:
+    """e^{i w tau} on the grid, shape (n_w, n_tau): computed once for several :func:`impulse_responses`."""
+    return np.exp(1j * np.outer(omega, tau))
+
+
+def impulse_responses(omega: np.ndarray, transfer: np.ndarray, tau: np.ndarray,
+                      basis: np.ndarray | None = None) -> np.ndarray:
     """h(tau) = (1/pi) int H(w) e^{i w tau} dw by the trapezoid rule (complex).
 
     Parameters
@@ -71,6 +77,8 @@ def impulse_responses(omega: np.ndarray, transfer: np.ndarray, tau: np.ndarray) 
         Uniform grid from 0 (already band-limited transfers).
     transfer : ndarray of complex, shape (n_ch, n_w)
     tau : ndarray, shape (n_tau,)
+    basis : ndarray, optional
+        :func:`fourier_basis` of ``omega`` and ``tau`` (made here if not given).
 
     Returns
     -------
@@ -79,4 +87,6 @@ def impulse_responses(omega: np.ndarray, transfer: np.ndarray, tau: np.ndarray) 
     dw = omega[1] - omega[0]
     wts = np.full(omega.size, dw / np.pi)
     wts[[0, -1]] *= 0.5
-    return (transfer * wts) @ np.exp(1j * np.outer(omega, tau))
+    if basis is None:
+        basis = fourier_basis(omega, tau)
+    return (transfer * wts) @ basis

@@ -38,7 +38,14 @@ import numpy as np
 from numba import njit
 
 from fmus.common.errors import ParameterError, require
-from fmus.common.wave_filters import band_window, design_grid, impulse_responses, lag_window, wavenumber
+from fmus.common.wave_filters import (
+    band_window,
+    design_grid,
+    fourier_basis,
+    impulse_responses,
+    lag_window,
+    wavenumber,
+)
 from fmus.mooring.core.kinematics_grid import (
     META_COS,
     META_DEPTH,
@@ -193,6 +200,7 @@ class WaveKinematics:
         self.n_taps = int(np.ceil((self.lead + self.t_memory) / tau_step)) + 1
         self.n_buf = (self.n_taps - 1) * self.decimation + 1
         freq = design_grid(hi, self.t_causal + self.t_memory)
+        self._basis: dict = {}  # e^{i w tau} per lag set (the field and the surface rows share one)
         win = band_window(freq, hi)
         pts_xi = np.concatenate([x0 + dx * np.arange(n) for x0, dx, n in zip(lev_x0, lev_dx, lev_n, strict=True)])
         pts_z = np.concatenate([np.full(n, zl) for zl, n in zip(levels, lev_n, strict=True)])
@@ -204,6 +212,7 @@ class WaveKinematics:
         if not params.inputs_at_step_end:
             self._first = (self._design(freq, win, pts_xi, pts_z, g, tau_step, self.lead + self.dt),
                            self._design(freq, win, sur_xi, None, g, tau_step, self.lead + self.dt))
+        self._basis = {}  # (2.4 MB each: not kept)
         used = int(np.sum(self.tap_hi - self.tap_lo))
         logger.info("wave kinematics on the lines: %d grid points on %d levels down to %.0f m, %d surface points, "
                     "%d taps every %.2f s (%.0f %% kept), heading %.1f deg", self.n_points, len(levels), -z_cut,
@@ -247,8 +256,11 @@ class WaveKinematics:
         tau = j * tau_step - lead
         lag = lag_window(tau, self.t_causal, self.t_memory)
         taps = np.zeros((xi.size, len(transfers), self.n_taps))
+        basis = self._basis.get((freq.size, lead))
+        if basis is None:
+            basis = self._basis[(freq.size, lead)] = fourier_basis(freq, tau)
         for c, tr in enumerate(transfers):
-            taps[:, c, :] = (impulse_responses(freq, tr * win, tau) * lag).real * tau_step
+            taps[:, c, :] = (impulse_responses(freq, tr * win, tau, basis) * lag).real * tau_step
         size = np.max(np.abs(taps), axis=1)
         lo = np.zeros(xi.size, dtype=np.int64)
         hi = np.zeros(xi.size, dtype=np.int64)
