@@ -33,6 +33,7 @@ import numpy as np
 from fmus.common.errors import InputFileError
 from fmus.hull.core.database import DOF_NAMES, HydroDatabase, checked_database
 from fmus.hull.core.headings import SYMMETRIES, at_heading
+from fmus.hull.core.io_netcdf import LabelledArrays, from_xarray, read_netcdf4
 from fmus.hull.core.io_wamit import (
     load_wamit,
     read_wamit_1,
@@ -146,6 +147,9 @@ def merge_complex_values(ds):
 def load_capytaine_netcdf(path: str | Path, *, wave_direction: float = 0.0) -> HydroDatabase:
     """Read a Capytaine NetCDF dataset (plus our extra variables) into a HydroDatabase.
 
+    The file is read with h5py alone (:func:`fmus.hull.core.io_netcdf.read_netcdf4`: no xarray,
+    a few milliseconds); :func:`load_capytaine_dataset` gives the same data as an xarray Dataset.
+
     Parameters
     ----------
     path : str or Path
@@ -158,19 +162,21 @@ def load_capytaine_netcdf(path: str | Path, *, wave_direction: float = 0.0) -> H
     -------
     HydroDatabase
     """
-    ds = load_capytaine_dataset(path)
-    return database_from_capytaine(ds, wave_direction=wave_direction, source=f"Capytaine NetCDF {path}",
+    arrays = read_netcdf4(path)
+    return database_from_capytaine(arrays, wave_direction=wave_direction, source=f"Capytaine NetCDF {path}",
                                    path=str(path))
 
 
 def database_from_capytaine(ds, *, wave_direction: float = 0.0, source: str = "",
                             path: str = "<dataset>") -> HydroDatabase:
-    """Convert a Capytaine dataset (complex values merged) into a HydroDatabase.
+    """Convert a Capytaine dataset into a HydroDatabase.
 
     Parameters
     ----------
-    ds : xarray.Dataset
-        Output of ``BEMSolver.fill_dataset`` (possibly with our extra variables).
+    ds : xarray.Dataset or LabelledArrays
+        Output of ``BEMSolver.fill_dataset`` (possibly with our extra variables; complex values
+        split along ``complex`` or merged), or the same read by
+        :func:`fmus.hull.core.io_netcdf.read_netcdf4`.
     wave_direction : float, optional
         Heading to extract [rad].
     source : str, optional
@@ -182,7 +188,8 @@ def database_from_capytaine(ds, *, wave_direction: float = 0.0, source: str = ""
     -------
     HydroDatabase
     """
-    ds = merge_complex_values(ds)
+    ds = ds if isinstance(ds, LabelledArrays) else from_xarray(ds, path)
+    ds = LabelledArrays(ds.variables, ds.coords, ds.attrs, path)
     for name in ("added_mass", "radiation_damping", "excitation_force", "hydrostatic_stiffness"):
         if name not in ds:
             raise InputFileError(path, f"variable '{name}' is missing", field=name)
@@ -192,17 +199,15 @@ def database_from_capytaine(ds, *, wave_direction: float = 0.0, source: str = ""
     g = _scalar(ds, "g", path)
     depth = _scalar(ds, "water_depth", path) if "water_depth" in ds.coords else np.inf
 
-    omega_all = np.asarray(ds["omega"].values, dtype=float)
+    omega_all = np.asarray(ds.values("omega"), dtype=float)
     finite = np.isfinite(omega_all) & (omega_all > 0.0)
     dofs = list(CAPYTAINE_DOF_NAMES)
-    a_all = ds["added_mass"].sel(influenced_dof=dofs, radiating_dof=dofs)
-    a_all = a_all.transpose("omega", "influenced_dof", "radiating_dof").values.real
-    b_all = ds["radiation_damping"].sel(influenced_dof=dofs, radiating_dof=dofs)
-    b_all = b_all.transpose("omega", "influenced_dof", "radiating_dof").values.real
+    matrix = ("omega", "influenced_dof", "radiating_dof")
+    a_all = ds.array("added_mass", matrix, influenced_dof=dofs, radiating_dof=dofs).real
+    b_all = ds.array("radiation_damping", matrix, influenced_dof=dofs, radiating_dof=dofs).real
 
     if "added_mass_inf" in ds:
-        a_inf = ds["added_mass_inf"].sel(influenced_dof=dofs, radiating_dof=dofs)
-        a_inf = np.asarray(a_inf.transpose("influenced_dof", "radiating_dof").values.real)
+        a_inf = np.asarray(ds.array("added_mass_inf", matrix[1:], influenced_dof=dofs, radiating_dof=dofs).real)
     elif np.any(np.isinf(omega_all)):
         a_inf = a_all[np.flatnonzero(np.isinf(omega_all))[0]]
     else:
@@ -213,21 +218,16 @@ def database_from_capytaine(ds, *, wave_direction: float = 0.0, source: str = ""
     omega = omega_all[finite][order]
     if "wave_direction" not in ds.coords:
         raise InputFileError(path, "coordinate 'wave_direction' is missing", field="wave_direction")
-    headings = np.atleast_1d(np.asarray(ds["wave_direction"].values, dtype=float))
-    exc_all = ds["excitation_force"].sel(influenced_dof=dofs)
-    if "wave_direction" not in exc_all.dims:
-        exc_all = exc_all.expand_dims("wave_direction")
-    exc_all = np.conj(exc_all.transpose("omega", "wave_direction", "influenced_dof").values)[finite][order]
+    headings = np.atleast_1d(np.asarray(ds.values("wave_direction"), dtype=float))
+    exc_all = ds.array("excitation_force", ("omega", "wave_direction", "influenced_dof"), influenced_dof=dofs)
+    exc_all = np.conj(exc_all)[finite][order]
 
     drift_all = np.zeros((omega.size, headings.size, 6))
     known = [False] * 6
     if "mean_drift_force" in ds:
-        da = ds["mean_drift_force"]
-        if "wave_direction" not in da.dims:
-            da = da.expand_dims("wave_direction")
-        for label in da["drift_dof"].values:
+        for label in ds.labels("drift_dof"):
             i = _dof_index(str(label), path, "drift_dof")
-            values = np.real(da.sel(drift_dof=label).transpose("omega", "wave_direction").values)
+            values = np.real(ds.array("mean_drift_force", ("omega", "wave_direction"), drift_dof=label))
             drift_all[:, :, i] = values[finite][order]
             known[i] = True
     else:
@@ -235,7 +235,7 @@ def database_from_capytaine(ds, *, wave_direction: float = 0.0, source: str = ""
             var = f"drift_force_{name}"
             if var in ds:
                 for k, b in enumerate(headings):
-                    drift_all[:, k, i] = _diagonal_drift(ds[var], b)[finite][order]
+                    drift_all[:, k, i] = _diagonal_drift(ds, var, b)[finite][order]
                 known[i] = True
     symmetry = str(ds.attrs.get("heading_symmetry", ""))
     if symmetry not in SYMMETRIES:
@@ -246,10 +246,10 @@ def database_from_capytaine(ds, *, wave_direction: float = 0.0, source: str = ""
     except ValueError as exc_error:
         raise InputFileError(path, str(exc_error), field="wave_direction") from None
 
-    reference = (np.asarray(ds["rotation_center"].values, dtype=float)
+    reference = (np.asarray(ds.values("rotation_center"), dtype=float)
                  if "rotation_center" in ds.coords else np.zeros(3))
-    stiffness = ds["hydrostatic_stiffness"].sel(influenced_dof=dofs, radiating_dof=dofs)
-    stiffness = np.array(stiffness.transpose("influenced_dof", "radiating_dof").values.real, dtype=float)
+    stiffness = ds.array("hydrostatic_stiffness", matrix[1:], influenced_dof=dofs, radiating_dof=dofs)
+    stiffness = np.array(stiffness.real, dtype=float)
     stiffness = _remove_capytaine_weight_term(ds, stiffness, reference, rho, g)
 
     volume = (_scalar(ds, "disp_volume", path) if "disp_volume" in ds
@@ -260,7 +260,7 @@ def database_from_capytaine(ds, *, wave_direction: float = 0.0, source: str = ""
                   else stiffness[2, 2] / (rho * g))
     if "center_of_buoyancy" not in ds:
         raise InputFileError(path, "variable 'center_of_buoyancy' is missing", field="center_of_buoyancy")
-    cob = np.asarray(ds["center_of_buoyancy"].values, dtype=float).reshape(3) - reference
+    cob = _vector3(ds, "center_of_buoyancy", path) - reference
 
     return checked_database(
         path, omega=omega, added_mass=a_all[finite][order], radiation_damping=b_all[finite][order],
@@ -272,22 +272,22 @@ def database_from_capytaine(ds, *, wave_direction: float = 0.0, source: str = ""
     )
 
 
-def _with_omega_dimension(ds, path):
+def _with_omega_dimension(ds: LabelledArrays, path) -> LabelledArrays:
     """Make ``omega`` the frequency dimension (Capytaine may index by period, wavenumber...)."""
     if "omega" in ds.dims:
         return ds
     for dim in ("period", "freq", "wavenumber", "wavelength"):
-        if dim in ds.dims and "omega" in ds.coords and ds["omega"].dims == (dim,):
-            return ds.swap_dims({dim: "omega"})
+        if dim in ds.dims and "omega" in ds.coords and ds.dims_of("omega") == (dim,):
+            return ds.renamed_dim(dim, "omega")
     raise InputFileError(path, "no 'omega' frequency coordinate", field="omega")
 
 
-def _with_our_dof_labels(ds, path):
+def _with_our_dof_labels(ds: LabelledArrays, path) -> LabelledArrays:
     """Check the six rigid-body DOFs are present (labels compared case-insensitively)."""
     for coord in ("influenced_dof", "radiating_dof"):
         if coord not in ds.coords:
             raise InputFileError(path, f"coordinate '{coord}' is missing", field=coord)
-        labels = [str(v) for v in ds[coord].values]
+        labels = [str(v) for v in ds.labels(coord)]
         mapping = {}
         for label in labels:
             for ours in CAPYTAINE_DOF_NAMES:
@@ -296,7 +296,7 @@ def _with_our_dof_labels(ds, path):
         missing = [d for d in CAPYTAINE_DOF_NAMES if d not in mapping.values()]
         if missing:
             raise InputFileError(path, f"rigid-body DOFs {missing} missing from '{coord}' {labels}", field=coord)
-        ds = ds.assign_coords({coord: [mapping.get(lab, lab) for lab in labels]})
+        ds = ds.relabelled(coord, [mapping.get(lab, lab) for lab in labels])
     return ds
 
 
@@ -307,31 +307,42 @@ def _dof_index(label: str, path, field_name) -> int:
     raise InputFileError(path, f"unknown DOF label {label!r}", field=field_name)
 
 
-def _scalar(ds, name, path) -> float:
-    value = np.asarray(ds[name].values)
+def _scalar(ds: LabelledArrays, name, path) -> float:
+    value = np.asarray(ds.values(name))
     if value.size != 1:
         raise InputFileError(path, f"'{name}' must hold one value, found shape {value.shape}", field=name)
-    return float(value.reshape(()).real)
+    try:
+        return float(value.reshape(()).real)
+    except (TypeError, ValueError):
+        raise InputFileError(path, f"'{name}' must be a number, found {value.reshape(())!r}", field=name) from None
 
 
-def _diagonal_drift(da, heading) -> np.ndarray:
+def _vector3(ds: LabelledArrays, name, path) -> np.ndarray:
+    value = np.asarray(ds.values(name))
+    if value.size != 3:
+        raise InputFileError(path, f"'{name}' must hold 3 values (x, y, z), found shape {value.shape}", field=name)
+    return np.asarray(value, dtype=float).reshape(3)
+
+
+def _diagonal_drift(ds: LabelledArrays, name: str, heading) -> np.ndarray:
     """Mean drift in one heading from Capytaine's ``far_field_mean_drift_force`` output."""
-    if "wave_direction_k" in da.dims:
-        da = da.sel(wave_direction_k=heading, wave_direction_l=heading)
-    elif "wave_direction" in da.dims:
-        da = da.sel(wave_direction=heading)
-    return np.real(np.asarray(da.transpose("omega").values))
+    dims = ds.dims_of(name)
+    if "wave_direction_k" in dims:
+        return np.real(ds.array(name, ("omega",), wave_direction_k=heading, wave_direction_l=heading))
+    if "wave_direction" in dims:
+        return np.real(ds.array(name, ("omega",), wave_direction=heading))
+    return np.real(ds.array(name, ("omega",)))
 
 
-def _remove_capytaine_weight_term(ds, stiffness, reference, rho, g) -> np.ndarray:
+def _remove_capytaine_weight_term(ds: LabelledArrays, stiffness, reference, rho, g) -> np.ndarray:
     """Subtract the body-weight part Capytaine puts in its rigid-body hydrostatic stiffness."""
-    if "center_of_mass" not in ds.coords and "center_of_mass" not in ds:
+    if "center_of_mass" not in ds:
         return stiffness
-    cog = np.asarray(ds["center_of_mass"].values, dtype=float).reshape(3)
+    cog = _vector3(ds, "center_of_mass", ds.path)
     if "inertia_matrix" in ds:
-        mass = float(ds["inertia_matrix"].sel(influenced_dof="Surge", radiating_dof="Surge").values.real)
+        mass = float(ds.array("inertia_matrix", (), influenced_dof="Surge", radiating_dof="Surge").real)
     else:
-        mass = rho * _scalar(ds, "disp_volume", "<dataset>") if "disp_volume" in ds else float(ds["disp_mass"])
+        mass = rho * _scalar(ds, "disp_volume", ds.path) if "disp_volume" in ds else _scalar(ds, "disp_mass", ds.path)
     weight = mass * g
     out = stiffness.copy()
     out[3, 3] += weight * (cog[2] - reference[2])
@@ -343,6 +354,6 @@ def _remove_capytaine_weight_term(ds, stiffness, reference, rho, g) -> np.ndarra
 
 __all__ = [
     "CAPYTAINE_DOF_NAMES", "DOF_NAMES", "EXTRA_VARIABLES", "database_from_capytaine", "load_capytaine_dataset",
-    "load_capytaine_netcdf", "load_database", "load_wamit", "merge_complex_values", "read_wamit_1",
+    "load_capytaine_netcdf", "read_netcdf4", "load_database", "load_wamit", "merge_complex_values", "read_wamit_1",
     "read_wamit_3", "read_wamit_8", "read_wamit_hst", "wamit_exponent",
 ]
