@@ -66,7 +66,7 @@ def envelope_shape(x: np.ndarray) -> np.ndarray:
     return np.where((x < 0.0) | (x > ENVELOPE_CUTOFF), 0.0, out)
 
 
-def _shape_integral() -> float:
+def shape_integral() -> float:
     """Integral of :func:`envelope_shape` over x in [0, ENVELOPE_CUTOFF] (adaptive quadrature)."""
     from scipy.integrate import quad
 
@@ -76,7 +76,10 @@ def _shape_integral() -> float:
     return linear + tail
 
 
-_SHAPE_INTEGRAL = _shape_integral()
+#: :func:`shape_integral`, evaluated once and written here: importing scipy.integrate for it took
+#: 0.35-0.6 s of every waves FMU start. tests/waves/test_spectra.py checks the two are equal, bit
+#: for bit (change ENVELOPE_* and that test gives the new value).
+SHAPE_INTEGRAL = 0.06514275458874673
 
 
 def envelope_variance(m0: float, GFH: float) -> float:
@@ -98,7 +101,7 @@ def envelope_spectrum(f: np.ndarray, m0: float, GFH: float, f_PA: float) -> np.n
     f_PA : float
         Peak frequency of the envelope spectrum [Hz] (= f_P / GLF).
     """
-    scale = envelope_variance(m0, GFH) / (_SHAPE_INTEGRAL * f_PA)
+    scale = envelope_variance(m0, GFH) / (SHAPE_INTEGRAL * f_PA)
     return scale * envelope_shape(np.asarray(f, dtype=float) / f_PA)
 
 

@@ -4,10 +4,12 @@ import numpy as np
 import pytest
 
 from fmus.common.spectra import (
+    SHAPE_INTEGRAL,
     envelope_shape,
     envelope_spectrum,
     envelope_variance,
     jonswap,
+    shape_integral,
     spectral_moment,
 )
 
@@ -46,3 +48,11 @@ def test_envelope_spectrum_variance():
     var = np.trapezoid(envelope_spectrum(f, m0, GFH, f_PA), f)
     assert var == pytest.approx(np.pi * m0 * GFH**2 / 4.0, rel=1e-4)
     assert envelope_variance(m0, GFH) == pytest.approx(np.pi * m0 * GFH**2 / 4.0)
+
+
+def test_written_shape_integral_is_the_quadrature():
+    """The constant the module carries (so that it does not import scipy.integrate) is the quadrature's
+    result, bit for bit, and the integral of the shape (a fine trapezoid, independent of scipy)."""
+    assert SHAPE_INTEGRAL == shape_integral()
+    x = np.linspace(0.0, 3.0, 600001)
+    assert np.trapezoid(envelope_shape(x), x) == pytest.approx(SHAPE_INTEGRAL, rel=1e-9)

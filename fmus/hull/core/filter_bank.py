@@ -24,6 +24,7 @@ import logging
 
 import numpy as np
 
+from fmus.common.derived_cache import cached_arrays
 from fmus.hull.core.config import HullConfig
 from fmus.hull.core.database import HydroDatabase
 from fmus.hull.core.kernels import fir_apply
@@ -32,6 +33,9 @@ from fmus.hull.core.parameters import HullParameters
 from fmus.hull.core.wave_filters import design_grid, fir_response, fir_taps, kinematics_transfer
 
 LOG = logging.getLogger(__name__)
+
+#: The modules whose code computes the FIR taps (their source is part of the cache key).
+TAP_SOURCES = ("fmus.hull.core.wave_filters", "fmus.common.wave_filters")
 
 
 def aranha_damping(omega: np.ndarray, drift: np.ndarray, g: float) -> np.ndarray:
@@ -170,12 +174,24 @@ class WaveFilterBank:
         for lo, hi, grid, band in ((0, self.n_linear, self.grid, self.band_max),
                                    (self.n_linear, len(self.transfers), self.drift_grid, self.drift_band)):
             if hi > lo:
-                parts.append(fir_taps(grid, np.array(self.transfers[lo:hi]), self.analytic[lo:hi], self.dt,
-                                      self.preview_time, self.t_causal, self.t_memory, self.sub_times, band))
+                parts.append(self._fir_taps(grid, np.array(self.transfers[lo:hi]), self.analytic[lo:hi], band))
         self.taps = np.concatenate(parts, axis=1)
         self.n_rows = self.taps.shape[1]
         self.n_buf = self.taps.shape[2]
         self._flat = np.ascontiguousarray(self.taps.reshape(-1, self.n_buf))
+
+    def _fir_taps(self, grid: np.ndarray, transfer: np.ndarray, analytic: np.ndarray, band: float) -> np.ndarray:
+        """:func:`fir_taps` of one group, kept in the derived-array cache (0.3-1 s to build, a pure
+        function of these inputs and of the code of the wave-filter modules)."""
+        inputs = {"grid": grid, "transfer": transfer, "analytic": analytic, "dt": self.dt,
+                  "preview_time": self.preview_time, "t_causal": self.t_causal, "t_memory": self.t_memory,
+                  "sub_times": self.sub_times, "band": band}
+
+        def build() -> dict[str, np.ndarray]:
+            return {"taps": fir_taps(grid, transfer, analytic, self.dt, self.preview_time, self.t_causal,
+                                     self.t_memory, self.sub_times, band)}
+
+        return cached_arrays("hull-fir-taps", inputs, build, ("taps",), TAP_SOURCES)["taps"]
 
     def set_substeps(self, n_sub: int) -> None:
         """Rebuild the taps for ``n_sub`` RK4 sub-steps (sub-times k dt / (2 n_sub))."""

@@ -18,11 +18,12 @@ Usage (OpenFAST-like verbs)::
 from __future__ import annotations
 
 import logging
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field, fields, replace
 
 import numpy as np
 
 from fmus.common.current import PROFILE_NODES, CurrentProfile
+from fmus.common.derived_cache import cached_arrays
 from fmus.common.errors import ConvergenceError, ParameterError, require
 from fmus.hull.core.config import HullConfig
 from fmus.hull.core.database import HydroDatabase
@@ -30,9 +31,23 @@ from fmus.hull.core.filter_bank import WaveFilterBank
 from fmus.hull.core.kernels import SWITCH_LINEAR_MOORING, HullArrays, macro_step, pack_radiation
 from fmus.hull.core.kinematics import point_kinematics, point_loads, rigid_body_mass_matrix
 from fmus.hull.core.parameters import HullParameters
-from fmus.hull.core.radiation import convolution_tables
+from fmus.hull.core.radiation import RadiationConvolution, convolution_tables
 
 LOG = logging.getLogger(__name__)
+
+#: The modules whose code computes the radiation tables (their source is part of the cache key).
+RADIATION_SOURCES = ("fmus.hull.core.radiation",)
+
+
+def database_inputs(db: HydroDatabase) -> dict:
+    """Every data field of ``db`` as cache-key inputs (arrays and scalars; not ``source``, a description
+    naming the file's path, which changes with every unpacked copy of an FMU)."""
+    out = {}
+    for f in fields(db):
+        if f.name != "source":
+            value = getattr(db, f.name)
+            out[f"db.{f.name}"] = value if np.isscalar(value) else np.asarray(value)
+    return out
 
 @dataclass
 class HullInputs:
@@ -154,11 +169,21 @@ class HullModel:
 
     # ----------------------------------------------------------------- set-up
     def _build_radiation(self) -> None:
+        """The radiation convolution tables, kept in the derived-array cache (a pure function of the
+        database, the sub-step, the memory time and the inertia scale, and of radiation.py's code)."""
         mp = self.config.mass
         inertia = np.diag(rigid_body_mass_matrix(mp.mass, mp.center_of_gravity, mp.radii_of_gyration)
                           + self.db.added_mass_inf)
-        self.radiation = convolution_tables(self.db, self.dt / self.n_sub, self.params.radiation_memory_time,
-                                            inertia, enabled=self.params.radiation)
+        h, memory, on = self.dt / self.n_sub, self.params.radiation_memory_time, bool(self.params.radiation)
+
+        def build() -> dict[str, np.ndarray]:
+            tables = convolution_tables(self.db, h, memory, inertia, enabled=on)
+            return {"kernels": tables.kernels, "stage": tables.stage, "pairs": tables.pairs}
+
+        inputs = {**database_inputs(self.db), "h": h, "memory_time": memory, "inertia": inertia, "enabled": on}
+        arrays = cached_arrays("hull-radiation", inputs, build, ("kernels", "stage", "pairs"), RADIATION_SOURCES)
+        self.radiation = RadiationConvolution(h=h, kernels=arrays["kernels"], stage=arrays["stage"],
+                                              pairs=arrays["pairs"])
 
     def _trim(self, mooring_load: np.ndarray) -> None:
         """Mass, mass matrix, restoring and static load from the mooring load at rest."""

@@ -1,0 +1,171 @@
+"""A cache of derived arrays that are expensive to build (FIR taps, radiation tables) for faster starts.
+
+Building the hull's wave-filter taps and radiation tables takes 0.3-1 s of every start; they are
+a pure function of their inputs. :func:`cached_arrays` keeps them in
+``<cache root>/derived/<kind>-<key>.npz``: ``key`` is a SHA-256 of everything the result depends on
+(a format version, the kind, the source code of the modules that compute it, the numpy version,
+and every input array's dtype, shape and bytes, every input scalar's repr), so a changed input or
+changed code never finds an old file. The file is plain ``.npz`` (no pickle: ``np.load(...,
+allow_pickle=False)``) holding the arrays, the key and a SHA-256 of the arrays; a file that does
+not load, whose key or checksum does not match, or whose arrays differ from the expected names,
+is ignored (logged) and rebuilt. Files are written to a temporary name and renamed (concurrent
+processes agree on one file). What is returned is bit for bit what ``build()`` returns.
+
+Cache root: ``$DDMS_FMU_CACHE``, else ``$XDG_CACHE_HOME/ddms-fmu``, else ``~/.cache/ddms-fmu`` (the
+folder of the FMUs' staged sources, :mod:`fmus.common.fmi.bootstrap`). ``DDMS_DERIVED_CACHE=0``
+turns the cache off; a cache folder that cannot be written only costs the rebuild.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import logging
+import os
+import sys
+import tempfile
+import zipfile
+from collections.abc import Callable
+from pathlib import Path
+
+import numpy as np
+
+LOG = logging.getLogger(__name__)
+
+FORMAT_VERSION = 1
+#: Environment variable that turns the cache off ("0").
+SWITCH = "DDMS_DERIVED_CACHE"
+SUBDIR = "derived"
+_KEY, _CHECKSUM = "__key__", "__checksum__"
+
+
+def cache_dir() -> Path:
+    """``<cache root>/derived``: $DDMS_FMU_CACHE, else $XDG_CACHE_HOME/ddms-fmu, else ~/.cache/ddms-fmu."""
+    env = os.environ.get("DDMS_FMU_CACHE")
+    if env:
+        return Path(env) / SUBDIR
+    xdg = os.environ.get("XDG_CACHE_HOME")
+    base = Path(xdg) if xdg else Path.home() / ".cache"
+    return base / "ddms-fmu" / SUBDIR
+
+
+def enabled() -> bool:
+    return os.environ.get(SWITCH, "1") != "0"
+
+
+def content_key(kind: str, inputs: dict, sources: tuple[str, ...]) -> str | None:
+    """SHA-256 (hex) of a result's kind, the source files of ``sources`` (module names) and ``inputs``.
+
+    Returns None if a source file cannot be read (the result is then not cached).
+    """
+    digest = hashlib.sha256(f"ddms-derived {FORMAT_VERSION} {kind} numpy {np.__version__}\n".encode())
+    for name in sources:
+        module = sys.modules.get(name)
+        path = getattr(module, "__file__", None)
+        try:
+            digest.update(name.encode() + b"\n" + Path(path).read_bytes())
+        except (OSError, TypeError):
+            return None
+    for name in sorted(inputs):
+        value = inputs[name]
+        if isinstance(value, np.ndarray):
+            array = np.ascontiguousarray(value)
+            digest.update(f"\n{name} array {array.dtype.str} {array.shape}\n".encode())
+            digest.update(array.tobytes())
+        elif isinstance(value, bool | int | float | str | np.floating | np.integer) or value is None:
+            digest.update(f"\n{name} scalar {type(value).__name__} {value!r}\n".encode())
+        else:
+            raise TypeError(f"derived-cache input {name!r}: {type(value).__name__} (arrays and scalars only)")
+    return digest.hexdigest()
+
+
+def _checksum(arrays: dict[str, np.ndarray]) -> str:
+    digest = hashlib.sha256()
+    for name in sorted(arrays):
+        array = np.ascontiguousarray(arrays[name])
+        digest.update(f"{name} {array.dtype.str} {array.shape}\n".encode())
+        digest.update(array.tobytes())
+    return digest.hexdigest()
+
+
+def _text_array(text: str) -> np.ndarray:
+    return np.frombuffer(text.encode("ascii"), dtype=np.uint8)
+
+
+def load(path: Path, key: str, names: tuple[str, ...]) -> dict[str, np.ndarray] | None:
+    """The arrays of a cache file if it validates (key, names, checksum), else None."""
+    try:
+        with np.load(path, allow_pickle=False) as data:
+            files = set(data.files)
+            if files != set(names) | {_KEY, _CHECKSUM}:
+                LOG.info("derived cache %s: arrays %s, expected %s: rebuilt", path.name, sorted(files), sorted(names))
+                return None
+            if data[_KEY].tobytes().decode("ascii") != key:
+                LOG.info("derived cache %s: key does not match: rebuilt", path.name)
+                return None
+            arrays = {name: data[name] for name in names}
+            checksum = data[_CHECKSUM].tobytes().decode("ascii")
+    except FileNotFoundError:
+        return None
+    except (OSError, ValueError, KeyError, EOFError, UnicodeDecodeError, zipfile.BadZipFile) as exc:
+        LOG.info("derived cache %s unreadable (%s): rebuilt", path.name, exc)
+        return None
+    if checksum != _checksum(arrays):
+        LOG.info("derived cache %s: checksum does not match: rebuilt", path.name)
+        return None
+    return arrays
+
+
+def store(path: Path, key: str, arrays: dict[str, np.ndarray]) -> None:
+    """Write a cache file atomically; a failure is logged, never raised."""
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(prefix=f".{path.stem}-", suffix=".npz", dir=path.parent)
+        try:
+            with os.fdopen(fd, "wb") as handle:
+                np.savez(handle, **arrays, **{_KEY: _text_array(key), _CHECKSUM: _text_array(_checksum(arrays))})
+            os.replace(tmp, path)
+        except BaseException:
+            Path(tmp).unlink(missing_ok=True)
+            raise
+    except OSError as exc:
+        LOG.info("derived cache not written (%s): %s", path.parent, exc)
+
+
+def cached_arrays(kind: str, inputs: dict, build: Callable[[], dict[str, np.ndarray]], names: tuple[str, ...],
+                  sources: tuple[str, ...]) -> dict[str, np.ndarray]:
+    """``build()``'s arrays, from the cache when a valid file for exactly these inputs and code exists.
+
+    Parameters
+    ----------
+    kind : str
+        What is built (a file-name-safe word, e.g. ``"hull-fir-taps"``).
+    inputs : dict
+        Everything the result depends on besides the code: ``{name: ndarray or scalar}``.
+    build : callable
+        Returns ``{name: ndarray}`` with the keys ``names`` (numeric arrays).
+    names : tuple of str
+        The names of the arrays ``build()`` returns (names starting with ``__`` are reserved).
+    sources : tuple of str
+        Names of the (imported) modules whose code computes the result.
+
+    Returns
+    -------
+    dict
+        ``{name: ndarray}``, identical to what ``build()`` returns.
+    """
+    key = content_key(kind, inputs, sources) if enabled() else None
+    if key is None:
+        return build()
+    path = cache_dir() / f"{kind}-{key[:32]}.npz"
+    arrays = load(path, key, names)
+    if arrays is not None:
+        LOG.debug("derived cache hit: %s", path.name)
+        return arrays
+    arrays = build()
+    if set(arrays) != set(names):
+        raise ValueError(f"derived-cache result of {kind}: arrays {sorted(arrays)}, declared {sorted(names)}")
+    for name, value in arrays.items():
+        if name.startswith("__") or not isinstance(value, np.ndarray) or value.dtype.kind not in "biufc":
+            raise TypeError(f"derived-cache result {name!r} must be a numeric array")
+    store(path, key, arrays)
+    return arrays

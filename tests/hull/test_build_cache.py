@@ -1,0 +1,31 @@
+"""The hull model built from the derived-array cache is the model built from scratch, bit for bit."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from fmus.common import derived_cache
+from fmus.hull.core.config import DEFAULT_HULL_FILE, load_hull_config
+from fmus.hull.core.io import load_database
+from fmus.hull.core.model import HullModel
+from fmus.hull.core.parameters import HullParameters
+
+
+def test_cached_build_is_identical(tmp_path, monkeypatch):
+    monkeypatch.setenv("DDMS_FMU_CACHE", str(tmp_path))
+    config = load_hull_config(DEFAULT_HULL_FILE)
+    db = load_database(config.database_path, wave_direction=0.2)
+    params = HullParameters()
+    monkeypatch.setenv(derived_cache.SWITCH, "0")
+    fresh = HullModel(db, config, params, dt=0.25)
+    monkeypatch.setenv(derived_cache.SWITCH, "1")
+    models = [HullModel(db, config, params, dt=0.25) for _ in range(2)]  # a miss (writes), then a hit
+    assert len(list((tmp_path / derived_cache.SUBDIR).glob("*.npz"))) == 3  # two tap groups, radiation
+    for model in models:
+        assert np.array_equal(model.filters.taps, fresh.filters.taps)
+        for name in ("kernels", "stage", "pairs"):
+            a, b = getattr(model.radiation, name), getattr(fresh.radiation, name)
+            assert a.dtype == b.dtype and np.array_equal(a, b), name
+    other = HullModel(db, config, params, dt=0.2)  # another step: other taps and tables, not the cached ones
+    assert other.filters.taps.shape != fresh.filters.taps.shape or not np.array_equal(other.filters.taps,
+                                                                                      fresh.filters.taps)
