@@ -43,7 +43,8 @@ RESULTS = ROOT / "benchmarks" / "results" / "startup.json"
 PEER_CODE = "import numpy, numba, h5py, fmpy"
 FMU_MODULES = ("fmus.waves.fmu", "fmus.hull.fmu", "fmus.mooring.fmu")
 #: Packages the FMUs do not need: none may be imported on their path.
-UNWANTED = ("xarray", "pandas", "dask", "scipy.integrate", "matplotlib", "h5netcdf", "capytaine")
+UNWANTED = ("xarray", "pandas", "dask", "scipy.integrate", "scipy.optimize", "scipy.fft", "scipy.special", "matplotlib",
+            "h5netcdf", "capytaine")
 logger = logging.getLogger("startup")
 
 

@@ -4,7 +4,8 @@ Building the hull's wave-filter taps and radiation tables takes 0.3-1 s of every
 a pure function of their inputs. :func:`cached_arrays` keeps them in
 ``<cache root>/derived/<kind>-<key>.npz``: ``key`` is a SHA-256 of everything the result depends on
 (a format version, the kind, the source code of the modules that compute it, the numpy version,
-and every input array's dtype, shape and bytes, every input scalar's repr), so a changed input or
+and every input: arrays by dtype, shape and bytes, scalars by type and repr, dataclasses field by
+field), so a changed input or
 changed code never finds an old file. The file is plain ``.npz`` (no pickle: ``np.load(...,
 allow_pickle=False)``) holding the arrays, the key and a SHA-256 of the arrays; a file that does
 not load, whose key or checksum does not match, or whose arrays differ from the expected names,
@@ -18,13 +19,16 @@ turns the cache off; a cache folder that cannot be written only costs the rebuil
 
 from __future__ import annotations
 
+import dataclasses
 import hashlib
+import importlib.util
 import logging
 import os
 import sys
 import tempfile
 import zipfile
 from collections.abc import Callable
+from enum import Enum
 from pathlib import Path
 
 import numpy as np
@@ -52,30 +56,87 @@ def enabled() -> bool:
     return os.environ.get(SWITCH, "1") != "0"
 
 
-def content_key(kind: str, inputs: dict, sources: tuple[str, ...]) -> str | None:
+def content_key(kind: str, inputs: dict, sources: tuple[str, ...], skip: tuple[str, ...] = ()) -> str | None:
     """SHA-256 (hex) of a result's kind, the source files of ``sources`` (module names) and ``inputs``.
 
-    Returns None if a source file cannot be read (the result is then not cached).
+    Parameters
+    ----------
+    kind : str
+    inputs : dict
+        ``{name: value}``: arrays, scalars, strings, enums, and dataclasses, dicts, lists and tuples
+        of those (walked field by field, in a fixed order).
+    sources : tuple of str
+        Module names; a module not imported is located without being run (``importlib.util.find_spec``).
+    skip : tuple of str
+        Dataclass fields left out at any depth (descriptions such as a ``source`` path).
+
+    Returns
+    -------
+    str or None
+        None if a source file cannot be read (the result is then not cached).
+
+    Raises
+    ------
+    TypeError
+        An input of another type.
     """
     digest = hashlib.sha256(f"ddms-derived {FORMAT_VERSION} {kind} numpy {np.__version__}\n".encode())
     for name in sources:
-        module = sys.modules.get(name)
-        path = getattr(module, "__file__", None)
+        path = _source_file(name)
         try:
             digest.update(name.encode() + b"\n" + Path(path).read_bytes())
         except (OSError, TypeError):
             return None
     for name in sorted(inputs):
-        value = inputs[name]
-        if isinstance(value, np.ndarray):
-            array = np.ascontiguousarray(value)
-            digest.update(f"\n{name} array {array.dtype.str} {array.shape}\n".encode())
-            digest.update(array.tobytes())
-        elif isinstance(value, bool | int | float | str | np.floating | np.integer) or value is None:
-            digest.update(f"\n{name} scalar {type(value).__name__} {value!r}\n".encode())
-        else:
-            raise TypeError(f"derived-cache input {name!r}: {type(value).__name__} (arrays and scalars only)")
+        digest.update(f"\n{name}=".encode())
+        _feed(digest, inputs[name], frozenset(skip), name)
     return digest.hexdigest()
+
+
+def _source_file(name: str) -> str | None:
+    module = sys.modules.get(name)
+    if module is not None:
+        return getattr(module, "__file__", None)
+    try:
+        spec = importlib.util.find_spec(name)
+    except (ImportError, ValueError):
+        return None
+    return None if spec is None else spec.origin
+
+
+def _feed(digest, value, skip: frozenset, where: str) -> None:
+    """Add a canonical byte form of ``value`` to ``digest`` (types and shapes included)."""
+    if isinstance(value, np.ndarray):
+        if value.dtype.kind not in "biufcUS":
+            raise TypeError(f"derived-cache input {where}: array of {value.dtype}")
+        array = np.ascontiguousarray(value)
+        digest.update(f"array {array.dtype.str} {array.shape}:".encode())
+        digest.update(array.tobytes())
+    elif isinstance(value, Enum):
+        digest.update(f"enum {type(value).__qualname__}.{value.name};".encode())
+    elif isinstance(value, bool | int | float | str | bytes | np.generic) or value is None:
+        digest.update(f"{type(value).__name__} {value!r};".encode())
+    elif dataclasses.is_dataclass(value) and not isinstance(value, type):
+        digest.update(f"{type(value).__module__}.{type(value).__qualname__}(".encode())
+        for f in dataclasses.fields(value):
+            if f.name not in skip:
+                digest.update(f"{f.name}=".encode())
+                _feed(digest, getattr(value, f.name), skip, f"{where}.{f.name}")
+        digest.update(b")")
+    elif isinstance(value, dict):
+        digest.update(f"dict {len(value)}{{".encode())
+        for key in sorted(value, key=repr):
+            _feed(digest, key, skip, where)
+            _feed(digest, value[key], skip, f"{where}[{key!r}]")
+        digest.update(b"}")
+    elif isinstance(value, list | tuple):
+        digest.update(f"{type(value).__name__} {len(value)}[".encode())
+        for k, item in enumerate(value):
+            _feed(digest, item, skip, f"{where}[{k}]")
+        digest.update(b"]")
+    else:
+        raise TypeError(f"derived-cache input {where}: {type(value).__name__} (arrays, scalars, enums, "
+                        "dataclasses and containers of them only)")
 
 
 def _checksum(arrays: dict[str, np.ndarray]) -> str:
@@ -132,7 +193,7 @@ def store(path: Path, key: str, arrays: dict[str, np.ndarray]) -> None:
 
 
 def cached_arrays(kind: str, inputs: dict, build: Callable[[], dict[str, np.ndarray]], names: tuple[str, ...],
-                  sources: tuple[str, ...]) -> dict[str, np.ndarray]:
+                  sources: tuple[str, ...], skip: tuple[str, ...] = ()) -> dict[str, np.ndarray]:
     """``build()``'s arrays, from the cache when a valid file for exactly these inputs and code exists.
 
     Parameters
@@ -146,14 +207,16 @@ def cached_arrays(kind: str, inputs: dict, build: Callable[[], dict[str, np.ndar
     names : tuple of str
         The names of the arrays ``build()`` returns (names starting with ``__`` are reserved).
     sources : tuple of str
-        Names of the (imported) modules whose code computes the result.
+        Names of the modules whose code computes the result.
+    skip : tuple of str
+        Dataclass fields of the inputs left out of the key (:func:`content_key`).
 
     Returns
     -------
     dict
         ``{name: ndarray}``, identical to what ``build()`` returns.
     """
-    key = content_key(kind, inputs, sources) if enabled() else None
+    key = content_key(kind, inputs, sources, skip) if enabled() else None
     if key is None:
         return build()
     path = cache_dir() / f"{kind}-{key[:32]}.npz"

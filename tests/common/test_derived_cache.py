@@ -137,5 +137,25 @@ def test_result_and_input_types_are_checked():
         cached_arrays("test", {"x": x}, lambda: {"a": x}, ("a", "b"), SOURCES)
     with pytest.raises(TypeError, match="numeric array"):
         cached_arrays("test", {"x": x}, lambda: {"a": np.array(["s"])}, ("a",), SOURCES)
-    with pytest.raises(TypeError, match="arrays and scalars"):
-        cached_arrays("test", {"x": [1.0]}, lambda: {"a": x}, ("a",), SOURCES)
+    with pytest.raises(TypeError, match="arrays, scalars"):
+        cached_arrays("test", {"x": [1.0, object()]}, lambda: {"a": x}, ("a",), SOURCES)
+
+
+def test_dataclass_inputs_key_every_field_but_the_skipped():
+    from dataclasses import dataclass, replace
+
+    @dataclass(frozen=True)
+    class Part:
+        source: str
+        values: np.ndarray
+        table: dict
+
+    part = Part("a.txt", np.arange(3.0), {"k": (1, 2.0)})
+    key = derived_cache.content_key("test", {"p": part}, SOURCES, skip=("source",))
+    assert derived_cache.content_key("test", {"p": replace(part, source="b.txt")}, SOURCES, skip=("source",)) == key
+    assert derived_cache.content_key("test", {"p": replace(part, source="b.txt")}, SOURCES) != \
+        derived_cache.content_key("test", {"p": part}, SOURCES)
+    changed = [replace(part, values=np.arange(3)), replace(part, values=np.arange(4.0)),
+               replace(part, table={"k": (1, 2.5)}), replace(part, table={"k": [1, 2.0]})]
+    for other in changed:
+        assert derived_cache.content_key("test", {"p": other}, SOURCES, skip=("source",)) != key

@@ -71,3 +71,29 @@ def test_spectral_derivative_matches_components():
     eta = analytic_signal(grid, c).real
     rate = analytic_signal(grid, 1j * grid.omega * c).real
     np.testing.assert_allclose(_spectral_derivative(eta, grid), rate, atol=1e-8 * np.abs(rate).max())
+
+
+def test_next_fast_len_is_scipys():
+    """The FFT sizes are scipy.fft.next_fast_len's (complex: 11-smooth), so records are unchanged."""
+    import scipy.fft
+
+    from fmus.waves.core.synthesis import next_fast_len
+
+    targets = list(range(1, 5000)) + [int(n) for n in np.random.default_rng(3).integers(5000, 10**8, 500)]
+    assert [next_fast_len(n) for n in targets] == [scipy.fft.next_fast_len(n, real=False) for n in targets]
+    with pytest.raises(ValueError, match="target"):
+        next_fast_len(0)
+
+
+def test_numpy_ifft_gives_scipys_bits():
+    """numpy.fft.ifft (used, no scipy import) gives scipy.fft.ifft's bits on the record sizes."""
+    import scipy.fft
+
+    from fmus.waves.core.synthesis import FrequencyGrid
+
+    rng = np.random.default_rng(5)
+    sizes = {FrequencyGrid.for_period(p, 0.1).n for p in (600.0, 3600.0, 10800.0 + 660.0, 2 * 10800.0)}
+    sizes |= {FrequencyGrid.for_period(p, dt).n for p in rng.uniform(100.0, 5000.0, 20) for dt in (0.05, 0.2)}
+    for n in sorted(sizes):
+        x = rng.standard_normal(n) + 1j * rng.standard_normal(n)
+        assert np.array_equal(np.fft.ifft(x), scipy.fft.ifft(x)), n

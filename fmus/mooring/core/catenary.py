@@ -24,7 +24,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.optimize import fsolve
 
 from fmus.common.errors import ConvergenceError, ParameterError
 
@@ -161,6 +160,8 @@ def solve_catenary(xf: float, zf: float, length: float, ea: float, w: float,
         lam = np.sqrt(3.0 * ((length**2 - zf**2) / xf**2 - 1.0))
     h0 = max(abs(0.5 * w * xf / lam), 1e-3 * w * length)
     v0 = 0.5 * w * (zf / np.tanh(lam) + length)
+    from scipy.optimize import fsolve  # here, not at import: 0.3 s of every mooring FMU start otherwise
+
     sol, info, ier, _ = fsolve(_residual, np.array([h0, v0]), args=(xf, zf, length, ea, w, anchor_on_seabed),
                                full_output=True, xtol=tol)
     res = _residual(sol, xf, zf, length, ea, w, anchor_on_seabed)

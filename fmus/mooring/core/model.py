@@ -20,6 +20,7 @@ import logging
 import numpy as np
 
 from fmus.common.current import CurrentProfile
+from fmus.common.derived_cache import cached_arrays
 from fmus.common.errors import ConvergenceError, ParameterError, require
 from fmus.mooring.core.initial import catenary_guess, hanging_guess
 from fmus.mooring.core.integrator import (
@@ -43,6 +44,13 @@ from fmus.mooring.core.topology import build_topology
 from fmus.mooring.core.wave_kinematics import WaveKinematics, WaveKinematicsParameters
 
 logger = logging.getLogger(__name__)
+
+#: The modules whose code computes the statics' first guess (their source is part of the cache key):
+#: this one (which chains hang), the guesses, the catenary and the fsolve it calls, the system's
+#: weights and tension laws, the topology.
+GUESS_SOURCES = ("fmus.mooring.core.model", "fmus.mooring.core.initial", "fmus.mooring.core.catenary",
+                 "fmus.mooring.core.system", "fmus.mooring.core.tension", "fmus.mooring.core.topology",
+                 "scipy.version")
 
 #: Most Newmark sub-steps of one step (before halvings): bounds the work of a tiny dt_max.
 MAX_SUBSTEPS = 1000
@@ -306,22 +314,9 @@ class MooringModel:
         coupled = self._coupled_array(self.file_positions() if coupled_positions is None else coupled_positions,
                                       "coupled_positions")
         cur_d, cur_s = self._current_arrays(current)
-        ar = self.arrays
         x = np.zeros((self.n_nodes, 3))
         self._place_ends(x, coupled)
-        for c, ch in enumerate(self.topology.chains):
-            first = ar.node_start[c]
-            last = first + ar.node_count[c] - 1
-            if self._free_end(ch.end_point):
-                x[first : last + 1] = hanging_guess(self.system, self.topology, x[first].copy(), x[last].copy(), c,
-                                                    True)
-            elif self._free_end(ch.start_point):
-                x[first : last + 1] = hanging_guess(self.system, self.topology, x[last].copy(), x[first].copy(), c,
-                                                    False)
-            else:
-                x[first : last + 1] = catenary_guess(self.system, self.topology, x[first].copy(), x[last].copy(),
-                                                     c)
-        x = self._statics(x, cur_d, cur_s, rtol, max_iter, time)
+        x = self._statics(self._first_guess(x), cur_d, cur_s, rtol, max_iter, time)
         if self._rest is None or self.waves is None:
             self._rest = x.copy()  # where the kinematics grid goes
         zeros = np.zeros_like(x)
@@ -335,6 +330,33 @@ class MooringModel:
             wave_field=self._no_field[0].copy(), wave_surface=self._no_field[1].copy(), overload=np.zeros(n_lines),
             overload_active=np.zeros(n_lines))
         return self._check_limits(state)
+
+    def _first_guess(self, ends: np.ndarray) -> np.ndarray:
+        """Every chain's nodes on its catenary (or hanging) between the end positions in ``ends``.
+
+        Kept in the derived-array cache (:mod:`fmus.common.derived_cache`): a pure function of the
+        system, the end positions and the code of the guess (the catenary solve imports
+        scipy.optimize, 0.3 s of a start); the statics from it are the same bits either way.
+        """
+        def build() -> dict[str, np.ndarray]:
+            ar = self.arrays
+            x = ends.copy()
+            for c, ch in enumerate(self.topology.chains):
+                first = ar.node_start[c]
+                last = first + ar.node_count[c] - 1
+                if self._free_end(ch.end_point):
+                    x[first : last + 1] = hanging_guess(self.system, self.topology, x[first].copy(), x[last].copy(),
+                                                        c, True)
+                elif self._free_end(ch.start_point):
+                    x[first : last + 1] = hanging_guess(self.system, self.topology, x[last].copy(), x[first].copy(),
+                                                        c, False)
+                else:
+                    x[first : last + 1] = catenary_guess(self.system, self.topology, x[first].copy(),
+                                                         x[last].copy(), c)
+            return {"x": x}
+
+        inputs = {"system": self.system, "ends": ends}
+        return cached_arrays("mooring-first-guess", inputs, build, ("x",), GUESS_SOURCES, skip=("source",))["x"]
 
     def _statics(self, x: np.ndarray, cur_d: np.ndarray, cur_s: np.ndarray, rtol: float, max_iter: int,
                  time: float) -> np.ndarray:

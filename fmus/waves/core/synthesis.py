@@ -12,7 +12,34 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
-from scipy import fft as sfft
+
+#: Prime factors of the FFT sizes chosen (as ``scipy.fft.next_fast_len(n, real=False)``).
+FAST_PRIMES = (2, 3, 5, 7, 11)
+
+
+def next_fast_len(target: int) -> int:
+    """The smallest 11-smooth integer >= ``target`` (= ``scipy.fft.next_fast_len(target, real=False)``,
+    checked by tests/waves/test_synthesis.py; written here so that the waves FMU does not import
+    scipy.fft, 0.2-0.3 s of its start)."""
+    target = int(target)
+    if target < 1:
+        raise ValueError(f"FFT size target {target}: must be >= 1")
+    best = 1 << (target - 1).bit_length()  # a power of two is always 11-smooth
+    p11 = 1
+    while p11 < best:
+        p7 = p11
+        while p7 < best:
+            p5 = p7
+            while p5 < best:
+                p3 = p5
+                while p3 < best:
+                    n = p3 if p3 >= target else p3 << (-(-target // p3) - 1).bit_length()
+                    best = min(best, n)
+                    p3 *= 3
+                p5 *= 5
+            p7 *= 7
+        p11 *= 11
+    return best
 
 
 @dataclass(frozen=True)
@@ -33,7 +60,7 @@ class FrequencyGrid:
     @classmethod
     def for_period(cls, period: float, max_dt: float) -> FrequencyGrid:
         """Grid of period ``period`` [s] with a sample interval of at most ``max_dt`` [s]."""
-        n = sfft.next_fast_len(int(np.ceil(period / max_dt)), real=False)
+        n = next_fast_len(int(np.ceil(period / max_dt)))
         return cls(period=float(period), n=int(n))
 
     @property
@@ -95,7 +122,7 @@ def analytic_signal(grid: FrequencyGrid, c: np.ndarray) -> np.ndarray:
     """
     full = np.zeros(grid.n, dtype=complex)
     full[: c.size] = c
-    return sfft.ifft(full) * grid.n
+    return np.fft.ifft(full) * grid.n  # numpy's pocketfft: the bits of scipy.fft.ifft (tests/waves/test_synthesis.py)
 
 
 def derivative_components(grid: FrequencyGrid, c: np.ndarray) -> np.ndarray:
