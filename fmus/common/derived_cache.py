@@ -1,16 +1,19 @@
 """A cache of derived arrays that are expensive to build (FIR taps, radiation tables) for faster starts.
 
-Building the hull's wave-filter taps and radiation tables takes 0.3-1 s of every start; they are
-a pure function of their inputs. :func:`cached_arrays` keeps them in
-``<cache root>/derived/<kind>-<key>.npz``: ``key`` is a SHA-256 of everything the result depends on
-(a format version, the kind, the source code of the modules that compute it, the numpy version,
-and every input: arrays by dtype, shape and bytes, scalars by type and repr, dataclasses field by
-field), so a changed input or
-changed code never finds an old file. The file is plain ``.npz`` (no pickle: ``np.load(...,
+Building the hull's wave-filter taps and radiation tables took 0.3-1 s of every start, the
+mooring statics' first guess 0.3 s (scipy.optimize's import); each is a pure function of its
+inputs. :func:`cached_arrays` keeps them in ``<cache root>/derived/<kind>-<key>.npz``: ``key`` is a
+SHA-256 of everything the result depends on: a format version, the kind, the source code of the
+modules that compute it, the numpy version, the BLAS libraries and their thread counts (a matrix
+product's last bits depend on the count: orchestrator runs use one thread, a plain process all
+cores; without threadpoolctl to read it nothing is cached), and every input (arrays by dtype,
+shape and bytes, scalars by type and repr, dataclasses field by field). A changed input, code or
+thread count never finds an old file. The file is plain ``.npz`` (no pickle: ``np.load(...,
 allow_pickle=False)``) holding the arrays, the key and a SHA-256 of the arrays; a file that does
 not load, whose key or checksum does not match, or whose arrays differ from the expected names,
 is ignored (logged) and rebuilt. Files are written to a temporary name and renamed (concurrent
-processes agree on one file). What is returned is bit for bit what ``build()`` returns.
+processes agree on one file). What is returned is bit for bit what ``build()`` returns in the
+same process.
 
 Cache root: ``$DDMS_FMU_CACHE``, else ``$XDG_CACHE_HOME/ddms-fmu``, else ``~/.cache/ddms-fmu`` (the
 folder of the FMUs' staged sources, :mod:`fmus.common.fmi.bootstrap`). ``DDMS_DERIVED_CACHE=0``
@@ -80,7 +83,10 @@ def content_key(kind: str, inputs: dict, sources: tuple[str, ...], skip: tuple[s
     TypeError
         An input of another type.
     """
-    digest = hashlib.sha256(f"ddms-derived {FORMAT_VERSION} {kind} numpy {np.__version__}\n".encode())
+    blas = blas_threads()
+    if blas is None:
+        return None
+    digest = hashlib.sha256(f"ddms-derived {FORMAT_VERSION} {kind} numpy {np.__version__} {blas}\n".encode())
     for name in sources:
         path = _source_file(name)
         try:
@@ -91,6 +97,19 @@ def content_key(kind: str, inputs: dict, sources: tuple[str, ...], skip: tuple[s
         digest.update(f"\n{name}=".encode())
         _feed(digest, inputs[name], frozenset(skip), name)
     return digest.hexdigest()
+
+
+def blas_threads() -> str | None:
+    """The BLAS libraries loaded and their thread counts (a matrix product's last bits depend on the
+    count: orchestrator runs use one thread, a plain process all cores), or None without threadpoolctl."""
+    try:
+        from threadpoolctl import threadpool_info
+    except ImportError:
+        LOG.debug("threadpoolctl not available: the BLAS thread count is unknown, nothing is cached")
+        return None
+    libraries = sorted((str(i.get("internal_api")), str(i.get("version")), int(i.get("num_threads") or 0))
+                       for i in threadpool_info() if i.get("user_api") == "blas")
+    return repr(libraries)
 
 
 def _source_file(name: str) -> str | None:

@@ -29,3 +29,23 @@ def test_cached_build_is_identical(tmp_path, monkeypatch):
     other = HullModel(db, config, params, dt=0.2)  # another step: other taps and tables, not the cached ones
     assert other.filters.taps.shape != fresh.filters.taps.shape or not np.array_equal(other.filters.taps,
                                                                                       fresh.filters.taps)
+
+
+def test_a_file_built_with_other_blas_threads_is_not_used(tmp_path, monkeypatch):
+    """Matrix products' last bits depend on the BLAS thread count: orchestrator runs use one thread.
+    A model built in one setting never takes the cached tables of another."""
+    from threadpoolctl import threadpool_limits
+
+    monkeypatch.setenv("DDMS_FMU_CACHE", str(tmp_path))
+    config = load_hull_config(DEFAULT_HULL_FILE)
+    db = load_database(config.database_path)
+    params = HullParameters()
+    for threads in (1, 2, 1, 2):
+        with threadpool_limits(limits=threads):
+            model = HullModel(db, config, params, dt=0.2)
+            monkeypatch.setenv(derived_cache.SWITCH, "0")
+            fresh = HullModel(db, config, params, dt=0.2)
+            monkeypatch.setenv(derived_cache.SWITCH, "1")
+        assert np.array_equal(model.filters.taps, fresh.filters.taps)
+        assert np.array_equal(model.radiation.kernels, fresh.radiation.kernels)
+    assert len(list((tmp_path / derived_cache.SUBDIR).glob("hull-radiation-*.npz"))) == 2
