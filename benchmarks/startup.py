@@ -22,6 +22,8 @@
    dask, scipy.integrate or matplotlib are among them (none of them is needed by the FMUs).
 
 The standalone FMUs in the bare C host are measured by ``validation/standalone_start.py --peer``.
+``--compare-results A/results.nc B/results.nc`` compares two runs value by value (the proof that
+a start-up change left a 60-s run bit-identical).
 """
 
 from __future__ import annotations
@@ -37,6 +39,8 @@ import sys
 import tempfile
 import time
 from pathlib import Path
+
+import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
 RESULTS = ROOT / "benchmarks" / "results" / "startup.json"
@@ -124,10 +128,17 @@ def phases_worker(fmu_dir: Path, out: Path) -> None:
     import fmus.mooring.core.model as mooring_model
     import fmus.waves.core.model as waves_model
     import orchestrator.cli as cli
+    import orchestrator.recorder as recorder
+    import orchestrator.run as run
     import orchestrator.slave as slave
 
     t_imports = time.perf_counter() - t_start
     timers = Timers()
+    timers.wrap(run._Run, "_initialise", "master: FMUs loaded and initialised")
+    timers.wrap(run._Run, "_publish", "master: results file created")
+    timers.wrap(run._Run, "_step_loop", "master: the step")
+    timers.wrap(run._Run, "_close", "master: results closed, FMUs freed")
+    timers.wrap(recorder, "build_image", "NetCDF image built (h5netcdf)")
     timers.wrap(slave.Slave, "__init__", lambda self, path, name, *a, **k: f"{name}: fmi2Instantiate")
     timers.wrap(slave.Slave, "get", lambda self, vrs: f"{self.name}: outputs read in initialisation mode", once=True)
     timers.wrap(slave.Slave, "exit_initialization", lambda self: f"{self.name}: fmi2ExitInitializationMode")
@@ -181,6 +192,22 @@ def imports() -> dict:
 
 
 # --------------------------------------------------------------------------------------------
+def compare_results(a: Path, b: Path) -> bool:
+    """Every numeric variable of two results.nc files, value by value (NaN equal to NaN)."""
+    import h5py
+
+    with h5py.File(a, "r") as fa, h5py.File(b, "r") as fb:
+        names = sorted(k for k in fa if isinstance(fa[k], h5py.Dataset) and fa[k].dtype.kind in "fiu")
+        if names != sorted(k for k in fb if isinstance(fb[k], h5py.Dataset) and fb[k].dtype.kind in "fiu"):
+            print(f"different variables: {sorted(set(names) ^ set(fb))}")
+            return False
+        differ = [k for k in names if not np.array_equal(fa[k][()], fb[k][()], equal_nan=True)]
+        rows = fa["time"].shape[0] if "time" in fa else -1
+    print(f"{len(names)} numeric variables, {rows} rows: " + (f"{len(differ)} differ: {differ}" if differ
+                                                             else "all bit-identical"))
+    return not differ
+
+
 def report(result: dict) -> None:
     f = result["fresh"]
     print(f"\n1. start-up through our master (python -m orchestrator run --duration 0.2, fresh process, "
@@ -206,10 +233,14 @@ def main() -> None:
     parser.add_argument("--repeat", type=int, default=5)
     parser.add_argument("--fmu-dir", type=Path, default=ROOT / "build" / "fmus")
     parser.add_argument("--json", type=Path, default=RESULTS)
+    parser.add_argument("--compare-results", nargs=2, type=Path, metavar=("A.nc", "B.nc"),
+                        help="compare two runs' results.nc value by value (exit 1 if any differs)")
     parser.add_argument("--worker", action="store_true", help=argparse.SUPPRESS)
     parser.add_argument("--out", type=Path, help=argparse.SUPPRESS)
     args = parser.parse_args()
     logging.basicConfig(level=logging.INFO, format="%(message)s")
+    if args.compare_results:
+        sys.exit(0 if compare_results(*args.compare_results) else 1)
     if args.worker:
         logging.getLogger().setLevel(logging.WARNING)
         phases_worker(args.fmu_dir.resolve(), args.out)
