@@ -1,13 +1,15 @@
 #!/usr/bin/env python3
 """Where start-up goes: a 0.2-s coupled run in a fresh process, per FMU and per phase, and the imports.
 
-    python benchmarks/startup.py [--repeat 5] [--json FILE] [--fmu-dir build/fmus]
+    python benchmarks/startup.py [--repeat 5] [--json FILE] [--fmu-dir build/fmus] [--baseline DIR]
 
 1. **Start-up through our master**: ``python -m orchestrator run --duration 0.2`` (Case 1, wave
    groups, the three FMUs of ``--fmu-dir``: one macro step) in a fresh process, wall time from
    spawn to exit, ``--repeat`` times, alternating with a **peer**: a fresh process that only
    imports what any start of this system pays (``numpy``, ``numba``, ``h5py``, ``fmpy``). The
    machine is shared: the ratio start / peer is the comparable number. Target: start < 2 s.
+   ``--baseline DIR`` also times another checkout (e.g. ``git archive <rev>`` unpacked, its FMUs
+   built with ``python build_fmus.py`` there) in the same alternation, run with ``PYTHONPATH=DIR``.
 2. **Phases** (one more fresh process, the same run with timers around the master's FMI calls
    and the cores' start-up functions; inclusive times, a phase contains the ones indented below
    it). Per FMU: fmi2Instantiate (the adapter module and the core imported), the outputs read in
@@ -55,10 +57,11 @@ logger = logging.getLogger("startup")
 # --------------------------------------------------------------------------------------------
 # 1. fresh processes
 # --------------------------------------------------------------------------------------------
-def timed(cmd: list[str]) -> float:
-    """Wall time of a fresh process [s] (raises if it fails)."""
+def timed(cmd: list[str], root: Path = ROOT) -> float:
+    """Wall time of a fresh process run in the checkout ``root`` [s] (raises if it fails)."""
+    env = dict(os.environ, PYTHONPATH=str(root)) if root != ROOT else None
     wall = time.perf_counter()
-    proc = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True)
+    proc = subprocess.run(cmd, cwd=root, capture_output=True, text=True, env=env)
     wall = time.perf_counter() - wall
     if proc.returncode != 0:
         raise RuntimeError(f"{' '.join(cmd)} failed ({proc.returncode}): {proc.stderr[-2000:]}")
@@ -70,17 +73,28 @@ def run_command(out: Path, fmu_dir: Path) -> list[str]:
             "--fmu-dir", str(fmu_dir)]
 
 
-def fresh_starts(repeat: int, fmu_dir: Path) -> dict:
-    starts, peers = [], []
+def fresh_starts(repeat: int, fmu_dir: Path, baseline: Path | None = None) -> dict:
+    """``repeat`` fresh 0.2-s runs, each after its peer (and after the baseline checkout's run)."""
+    starts, peers, bases = [], [], []
     with tempfile.TemporaryDirectory(prefix="ddms-startup-") as tmp:
         timed(run_command(Path(tmp) / "warm", fmu_dir))  # numba caches and staged bundles in place
+        if baseline is not None:
+            timed(run_command(Path(tmp) / "warm-base", baseline / "build" / "fmus"), baseline)
         for k in range(repeat):
             peers.append(timed([sys.executable, "-c", PEER_CODE]))
+            if baseline is not None:
+                bases.append(timed(run_command(Path(tmp) / f"base{k}", baseline / "build" / "fmus"), baseline))
             starts.append(timed(run_command(Path(tmp) / f"run{k}", fmu_dir)))
-            logger.info("start %.2f s, peer %.2f s", starts[-1], peers[-1])
+            logger.info("start %.2f s, peer %.2f s%s", starts[-1], peers[-1],
+                        f", baseline {bases[-1]:.2f} s" if bases else "")
     ratios = [s / p for s, p in zip(starts, peers, strict=True)]
-    return {"start_s": starts, "peer_s": peers, "ratio": ratios, "start_median_s": statistics.median(starts),
-            "peer_median_s": statistics.median(peers), "ratio_median": statistics.median(ratios)}
+    out = {"start_s": starts, "peer_s": peers, "ratio": ratios, "start_median_s": statistics.median(starts),
+           "peer_median_s": statistics.median(peers), "ratio_median": statistics.median(ratios)}
+    if bases:
+        out.update({"baseline": str(baseline), "baseline_s": bases, "baseline_median_s": statistics.median(bases),
+                    "baseline_ratio_median": statistics.median([b / p for b, p in zip(bases, peers, strict=True)]),
+                    "speedup_median": statistics.median([b / s for b, s in zip(bases, starts, strict=True)])})
+    return out
 
 
 # --------------------------------------------------------------------------------------------
@@ -215,6 +229,9 @@ def report(result: dict) -> None:
     print(f"   start  median {f['start_median_s']:.2f} s  (all: {', '.join(f'{s:.2f}' for s in f['start_s'])})")
     print(f"   peer   median {f['peer_median_s']:.2f} s  ({PEER_CODE!r} in a fresh process)")
     print(f"   start / peer median {f['ratio_median']:.2f}")
+    if "baseline_s" in f:
+        print(f"   baseline ({f['baseline']}) median {f['baseline_median_s']:.2f} s, baseline / peer "
+              f"{f['baseline_ratio_median']:.2f}; baseline / start (each pair) median {f['speedup_median']:.2f}")
     p = result["phases"]
     print(f"\n2. phases (one instrumented run: process {p['process_s']:.2f} s, of which imports before the run "
           f"{p['imports_s']:.2f} s and the run {p['run_s']:.2f} s; inclusive times)")
@@ -232,6 +249,8 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--repeat", type=int, default=5)
     parser.add_argument("--fmu-dir", type=Path, default=ROOT / "build" / "fmus")
+    parser.add_argument("--baseline", type=Path,
+                        help="another checkout (its FMUs built in build/fmus) timed alternately, e.g. the base")
     parser.add_argument("--json", type=Path, default=RESULTS)
     parser.add_argument("--compare-results", nargs=2, type=Path, metavar=("A.nc", "B.nc"),
                         help="compare two runs' results.nc value by value (exit 1 if any differs)")
@@ -246,7 +265,8 @@ def main() -> None:
         phases_worker(args.fmu_dir.resolve(), args.out)
         return
     fmu_dir = args.fmu_dir.resolve()
-    result = {"fresh": fresh_starts(args.repeat, fmu_dir), "phases": phases(fmu_dir), "imports": imports(),
+    baseline = args.baseline.resolve() if args.baseline else None
+    result = {"fresh": fresh_starts(args.repeat, fmu_dir, baseline), "phases": phases(fmu_dir), "imports": imports(),
               "machine": {"cpus": os.cpu_count(), "load": os.getloadavg()}}
     report(result)
     args.json.parent.mkdir(parents=True, exist_ok=True)
