@@ -11,6 +11,7 @@ from __future__ import annotations
 import dataclasses
 import subprocess
 import sys
+from pathlib import Path
 
 import h5py
 import numpy as np
@@ -46,8 +47,18 @@ def assert_same_database(a, b):
             assert x == y, f.name
 
 
-def test_ddms_database_identical_arrays():
-    assert_same_arrays(read_netcdf4(DATABASE), from_xarray(load_capytaine_dataset(DATABASE)))
+ROOT = Path(__file__).resolve().parents[2]
+#: The databases of the repository: the DDMS, the OC3-Hywind example, the test spar (written by Capytaine).
+DATABASES = [DATABASE, ROOT / "examples" / "oc3-hywind" / "oc3_hydrodb.nc", ROOT / "tests" / "hull" / "data" /
+             "spar_capytaine.nc"]
+
+
+@pytest.mark.parametrize("path", DATABASES, ids=lambda p: p.name)
+def test_repository_databases_identical_arrays(path):
+    assert_same_arrays(read_netcdf4(path), from_xarray(load_capytaine_dataset(path)))
+    assert_same_database(load_database(path), database_from_capytaine(load_capytaine_dataset(path),
+                                                                       source=f"Capytaine NetCDF {path}",
+                                                                       path=str(path)))
 
 
 @pytest.mark.parametrize("heading", [0.0, 0.3, np.pi / 4, -2.5])
