@@ -17,7 +17,9 @@ same process.
 
 Cache root: ``$DDMS_FMU_CACHE``, else ``$XDG_CACHE_HOME/ddms-fmu``, else ``~/.cache/ddms-fmu`` (the
 folder of the FMUs' staged sources, :mod:`fmus.common.fmi.bootstrap`). ``DDMS_DERIVED_CACHE=0``
-turns the cache off; a cache folder that cannot be written only costs the rebuild.
+turns the cache off; a cache folder that cannot be written only costs the rebuild. Files are never
+pruned (0.2-3 MB each: one set per hull, heading, step size and BLAS thread count, one first guess
+per mooring system and fairlead position); deleting the folder only costs the next start a rebuild.
 """
 
 from __future__ import annotations
