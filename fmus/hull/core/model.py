@@ -49,6 +49,7 @@ def database_inputs(db: HydroDatabase) -> dict:
             out[f"db.{f.name}"] = value if np.isscalar(value) else np.asarray(value)
     return out
 
+
 @dataclass
 class HullInputs:
     """Inputs held over one macro step.
