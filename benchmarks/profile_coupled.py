@@ -12,8 +12,9 @@ loading or compiling kernels):
    fmpy. cProfile slows Python code more than compiled code: the shares of Python overhead are
    upper bounds; a second, unprofiled run gives the true wall time.
 2. ``cores``: the same coupling with the cores called directly (the loop of
-   benchmarks/coupled_speed.py), with timers around each call: waves outputs, hull wave filters
-   (``fir_apply``), hull ``macro_step``, the rest of the hull step, mooring ``advance`` (the
+   benchmarks/coupled_speed.py), with timers around each call: waves outputs, the hull's one
+   compiled step (``hull_step``: wave filters and RK4; benchmarks/hull_step.py times its parts),
+   the rest of the hull step, mooring ``advance`` (the
    generalised-alpha / Newton sub-steps, wave kinematics on the lines included), the rest of the
    mooring step, mooring outputs.
 3. ``kernels``: the mooring's compiled kernels timed one by one on the state at the end of (2)
@@ -46,6 +47,7 @@ sys.path.insert(0, str(ROOT / "benchmarks"))
 
 DT = 0.2
 RESULTS = ROOT / "benchmarks" / "results" / "profile_coupled.json"
+HULL_KERNEL = "hull step kernel (wave filters, RK4, radiation memory, drag; benchmarks/hull_step.py splits it)"
 ADVANCE = "mooring advance (gen.-alpha Newton, kinematics; end reactions and limits at the end)"
 
 #: cProfile groups: (label, substring of the function's file or name), first match wins.
@@ -53,8 +55,7 @@ GROUPS = (
     ("mooring kernel advance", "advance"),  # advance and advance_and_measure
     ("mooring kernel end_reactions / line_extremes", "end_reactions"),
     ("mooring kernel end_reactions / line_extremes", "line_extremes"),
-    ("hull kernel macro_step", "macro_step"),
-    ("hull kernel fir_apply", "fir_apply"),
+    ("hull kernel hull_step (wave filters, RK4)", "hull_step"),
     ("mooring Python (adapter + model)", "fmus/mooring"),
     ("hull Python (adapter + model)", "fmus/hull"),
     ("waves Python + kernels", "fmus/waves"),
@@ -123,15 +124,13 @@ def profile_cores(duration: float) -> tuple[dict, object, object, object]:
     """The direct-core loop with timers; returns the shares and the mooring model and state."""
     from coupled_speed import run_cores
 
-    import fmus.hull.core.filter_bank as filter_bank
     import fmus.hull.core.model as hull_model
     import fmus.mooring.core.model as mooring_model
 
     timers = Timers()
-    originals = (hull_model.macro_step, filter_bank.fir_apply, mooring_model.advance_and_measure)
-    hull_model.macro_step = timers.wrap("hull macro_step (RK4, radiation memory, drag)", originals[0])
-    filter_bank.fir_apply = timers.wrap("hull fir_apply (wave filters)", originals[1])
-    mooring_model.advance_and_measure = timers.wrap(ADVANCE, originals[2])
+    originals = (hull_model.hull_step, mooring_model.advance_and_measure)
+    hull_model.hull_step = timers.wrap(HULL_KERNEL, originals[0])
+    mooring_model.advance_and_measure = timers.wrap(ADVANCE, originals[1])
     captured = {}
     step_m, out_m = mooring_model.MooringModel.step, mooring_model.MooringModel.outputs
     step_h = hull_model.HullModel.step
@@ -154,7 +153,7 @@ def profile_cores(duration: float) -> tuple[dict, object, object, object]:
         timing: dict = {}
         wall, _ = run_cores(duration, timing)
     finally:
-        hull_model.macro_step, filter_bank.fir_apply, mooring_model.advance_and_measure = originals
+        hull_model.hull_step, mooring_model.advance_and_measure = originals
         mooring_model.MooringModel.step, mooring_model.MooringModel.outputs = step_m, out_m
         hull_model.HullModel.step = step_h
         WaveModel.outputs = out_w
@@ -164,10 +163,8 @@ def profile_cores(duration: float) -> tuple[dict, object, object, object]:
         "mooring step, rest (checks, kinematics filters, state)": t["mooring step (all)"]
         - t[ADVANCE],
         "mooring outputs (end reactions)": t["mooring outputs (end reactions)"],
-        "hull macro_step (RK4, radiation memory, drag)": t["hull macro_step (RK4, radiation memory, drag)"],
-        "hull fir_apply (wave filters)": t["hull fir_apply (wave filters)"],
-        "hull step, rest": t["hull step (all)"] - t["hull macro_step (RK4, radiation memory, drag)"]
-        - t["hull fir_apply (wave filters)"],
+        HULL_KERNEL: t[HULL_KERNEL],
+        "hull step, rest": t["hull step (all)"] - t[HULL_KERNEL],
         "waves outputs": t["waves outputs"],
     }
     rows["set-up (waves record, hull database and filters, mooring statics)"] = timing["setup_s"]

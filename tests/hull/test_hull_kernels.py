@@ -110,3 +110,13 @@ def test_fir_apply_matches_numpy_product():
     taps = rng.normal(size=(37, 211))
     buffer = rng.normal(size=211)
     np.testing.assert_allclose(fir_apply(taps, buffer), taps @ buffer, rtol=1e-12, atol=1e-12)
+
+
+def test_interp_scalar_is_numpys_interp_bit_for_bit():
+    xp = np.array([0.0, 10.0, 35.5, 100.0, 100.5, 2000.0])
+    fp = np.array([1.2, 1.0, 0.7, 0.25, 0.25, 0.0])
+    xs = np.concatenate([RNG.uniform(-50.0, 2100.0, 2000), xp, [np.nan, -0.0, np.inf, -np.inf]])
+    for x in xs:
+        got, want = kernels.interp_scalar(float(x), xp, fp), np.interp(x, xp, fp)
+        assert got == want or (np.isnan(got) and np.isnan(want)), x
+    assert kernels.interp_scalar(3.0, xp[:1], fp[:1]) == np.interp(3.0, xp[:1], fp[:1])

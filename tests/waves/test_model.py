@@ -109,3 +109,16 @@ def test_calm_sea_is_zero():
 def test_bad_sea_kind_parameters(kwargs, field):
     with pytest.raises(ParameterError, match=f"'{field}'"):
         WaveParameters(**kwargs)
+
+
+def test_outputs_are_the_vectorised_elevation_bit_for_bit(model_and_record):
+    """The per-step outputs (Python floats) give the same bits as the array path, ramp included."""
+    model, record = model_and_record
+    p = model.params
+    times = np.concatenate([np.arange(0.0, 1140.0, 0.2),
+                            np.linspace(p.preview_time, p.preview_time + p.ramp_time, 997)])
+    for t in times:
+        out = model.outputs(float(t), record)
+        assert out.eta == model.elevation(t, record)
+        assert out.eta_preview == model.elevation(t + p.preview_time, record)
+        assert np.array_equal(out.current_speeds, model.ramp(t) * model._current_speeds)

@@ -26,12 +26,18 @@ import numpy as np
 
 from fmus.hull.core.config import HullConfig
 from fmus.hull.core.database import HydroDatabase
-from fmus.hull.core.kernels import fir_apply
+from fmus.hull.core.fir_kernels import FirBank, fir_bank_apply, row_basis
 from fmus.hull.core.morison import drag_geometry
 from fmus.hull.core.parameters import HullParameters
 from fmus.hull.core.wave_filters import design_grid, fir_response, fir_taps, kinematics_transfer
 
 LOG = logging.getLogger(__name__)
+
+#: Largest residual norm of a filter row left out of the bank's row basis, relative to the row's
+#: norm: round-off (docs/hull_model.md, "Wave filter bank through a row basis").
+ROW_TOLERANCE = 1e-12
+#: The basis is used when it needs at most this fraction of the plain bank's multiply-adds.
+COMPRESSION_GAIN = 0.0
 
 
 def aranha_damping(omega: np.ndarray, drift: np.ndarray, g: float) -> np.ndarray:
@@ -176,6 +182,51 @@ class WaveFilterBank:
         self.n_rows = self.taps.shape[1]
         self.n_buf = self.taps.shape[2]
         self._flat = np.ascontiguousarray(self.taps.reshape(-1, self.n_buf))
+        self.bank = self._compress()
+
+    def _compress(self) -> FirBank:
+        """The bank through a row basis (:mod:`fmus.hull.core.fir_kernels`): the database-band rows
+        of all sub-times share one basis to ``ROW_TOLERANCE`` if that is cheaper; the drift rows
+        (band up to the record's Nyquist frequency) stay plain FIR rows."""
+        n_times = self.sub_times.size
+        flat_index = np.arange(n_times * self.n_rows).reshape(n_times, self.n_rows)
+        linear = flat_index[:, :self.n_linear].ravel()
+        others = flat_index[:, self.n_linear:].ravel()
+        basis = np.zeros((0, self.n_buf))
+        coeffs = np.zeros((0, 0))
+        self.basis_residual = 0.0
+        if linear.size:
+            rows = self._flat[linear]
+            q, c, worst = row_basis(rows, ROW_TOLERANCE, min(rows.shape))
+            if q.shape[0] * (self.n_buf + linear.size) < COMPRESSION_GAIN * linear.size * self.n_buf:
+                basis, coeffs, self.basis_residual = q, c, float(worst)
+            else:
+                others = np.concatenate([linear, others])
+                linear = linear[:0]
+        lowrank = linear if coeffs.shape[0] else linear[:0]
+        bank = FirBank(basis=np.ascontiguousarray(basis), coeffs=np.ascontiguousarray(coeffs),
+                       lowrank_rows=lowrank.astype(np.int64), full_taps=np.ascontiguousarray(self._flat[others]),
+                       full_rows=others.astype(np.int64))
+        LOG.info("wave filter bank: %d rows through a basis of %d (largest row residual %.2g), %d plain rows: "
+                 "%.0f %% of the multiply-adds of the plain bank", lowrank.size, basis.shape[0],
+                 self.basis_residual, others.size,
+                 100.0 * (basis.shape[0] * (self.n_buf + lowrank.size) + others.size * self.n_buf)
+                 / (self._flat.shape[0] * self.n_buf))
+        return bank
+
+    def applied_taps(self) -> np.ndarray:
+        """The taps the bank applies (the design's within ``ROW_TOLERANCE`` per row), shape (n_s, n_rows, n_buf)."""
+        flat = np.empty_like(self._flat)
+        bank = self.bank
+        flat[bank.full_rows] = bank.full_taps
+        if bank.lowrank_rows.size:
+            flat[bank.lowrank_rows] = bank.coeffs @ bank.basis
+        return flat.reshape(self.taps.shape)
+
+    @property
+    def flat_taps(self) -> np.ndarray:
+        """The taps of all sub-times stacked, shape (n_sub_times * n_rows, n_buf), C-contiguous."""
+        return self._flat
 
     def set_substeps(self, n_sub: int) -> None:
         """Rebuild the taps for ``n_sub`` RK4 sub-steps (sub-times k dt / (2 n_sub))."""
@@ -192,9 +243,10 @@ class WaveFilterBank:
         buffer : ndarray, shape (n_buf,)
             ``buffer[j] = eta(t_n + T_p - j dt)``.
         """
-        return fir_apply(self._flat, buffer).reshape(self.sub_times.size, self.n_rows)
+        return fir_bank_apply(self.bank, np.ascontiguousarray(buffer, dtype=float)).reshape(self.sub_times.size,
+                                                                                             self.n_rows)
 
     def response(self, sub_time_index: int, omega: np.ndarray) -> np.ndarray:
         """Frequency response of every row at one sub-time, shape (n_rows, n_w) (see ``fir_response``)."""
-        return fir_response(self.taps[sub_time_index], self.dt, self.preview_time,
+        return fir_response(self.applied_taps()[sub_time_index], self.dt, self.preview_time,
                             self.sub_times[sub_time_index], omega)

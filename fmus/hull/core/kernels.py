@@ -65,6 +65,37 @@ class HullArrays(NamedTuple):
     lowpass_time: float  # time constant of the slow-drift velocity filter [s] (<= 0: none)
 
 
+@njit(cache=True)
+def interp_scalar(x: float, xp: np.ndarray, fp: np.ndarray) -> float:
+    """``np.interp(x, xp, fp)`` for one scalar ``x`` and strictly increasing ``xp``, the same bits.
+
+    numba's ``np.interp`` on a scalar builds and frees arrays on every call (the array version
+    wrapped); this is the same arithmetic (numpy's ``arr_interp``: ends held, exact nodes
+    returned as they are, the other end tried when a product is not finite) without them.
+    """
+    n = xp.shape[0]
+    if n == 1:
+        return fp[0]
+    if np.isnan(x):
+        return x
+    if x > xp[n - 1]:
+        return fp[n - 1]
+    if x < xp[0]:
+        return fp[0]
+    j = 0
+    while j < n - 1 and x >= xp[j + 1]:
+        j += 1
+    if j == n - 1 or xp[j] == x:
+        return fp[j]
+    slope = (fp[j + 1] - fp[j]) / (xp[j + 1] - xp[j])
+    value = slope * (x - xp[j]) + fp[j]
+    if np.isnan(value):
+        value = slope * (x - xp[j + 1]) + fp[j + 1]
+        if np.isnan(value) and fp[j] == fp[j + 1]:
+            value = fp[j]
+    return value
+
+
 @njit(cache=True, fastmath=True)
 def fir_apply(taps: np.ndarray, buffer: np.ndarray) -> np.ndarray:
     """FIR filter bank on the eta buffer: ``taps @ buffer``, one core, fixed summation order.
@@ -136,7 +167,7 @@ def viscous_loads(x: np.ndarray, v: np.ndarray, ch: np.ndarray, strips: np.ndarr
             ax = r[0, 0] * strips[s, 3] + r[0, 1] * strips[s, 4] + r[0, 2] * strips[s, 5]
             ay = r[1, 0] * strips[s, 3] + r[1, 1] * strips[s, 4] + r[1, 2] * strips[s, 5]
             az = r[2, 0] * strips[s, 3] + r[2, 1] * strips[s, 4] + r[2, 2] * strips[s, 5]
-            uc = np.interp(-(x[2] + pz), current_depths, current_speeds)
+            uc = interp_scalar(-(x[2] + pz), current_depths, current_speeds)
             uh = ch[strip_channels[s, 0]]
             rx = uh * cb + uc - (v[0] + dr[0, 0] * bx + dr[0, 1] * by + dr[0, 2] * bz)
             ry = uh * sb - (v[1] + dr[1, 0] * bx + dr[1, 1] * by + dr[1, 2] * bz)
@@ -163,7 +194,7 @@ def viscous_loads(x: np.ndarray, v: np.ndarray, ch: np.ndarray, strips: np.ndarr
         nz = r[2, 0] * plates[q, 3] + r[2, 1] * plates[q, 4] + r[2, 2] * plates[q, 5]
         k = 0.0
         if drag == 1:
-            uc = np.interp(-(x[2] + pz), current_depths, current_speeds)
+            uc = interp_scalar(-(x[2] + pz), current_depths, current_speeds)
             uh = ch[plate_channels[q, 0]]
             rx = uh * cb + uc - (v[0] + dr[0, 0] * bx + dr[0, 1] * by + dr[0, 2] * bz)
             ry = uh * sb - (v[1] + dr[1, 0] * bx + dr[1, 1] * by + dr[1, 2] * bz)
@@ -278,7 +309,7 @@ def cummins_rhs(y: np.ndarray, ch: np.ndarray, mu_hist: np.ndarray, mu_stage: np
                              - ch[drift_rows[d, 2]] ** 2 - ch[drift_rows[d, 3]] ** 2)
     if switches[SWITCH_DRIFT_DAMPING] == 1 and damping_rows[0] >= 0:
         b_wd = ch[damping_rows[0]] ** 2 + ch[damping_rows[1]] ** 2
-        surface_current = np.interp(0.0, current_depths, current_speeds)
+        surface_current = interp_scalar(0.0, current_depths, current_speeds)
         slow_x, slow_y = (lp[0], lp[1]) if lowpass_time > 0.0 else (v[0], v[1])
         along = (slow_x - surface_current) * wave_dir[0] + slow_y * wave_dir[1]
         force[0] -= b_wd * along * wave_dir[0]
@@ -349,7 +380,6 @@ def macro_step(y: np.ndarray, vhist: np.ndarray, dt: float, n_sub: int, channels
         k3 = cummins_rhs(y + 0.5 * h * k2, c1, mu[1], rad_stage[1], hk, current_depths, current_speeds, f_moor)
         k4 = cummins_rhs(y + h * k3, c2, mu[2], rad_stage[2], hk, current_depths, current_speeds, f_moor)
         y += h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
-        for lag in range(vhist.shape[0] - 1, 0, -1):
-            vhist[lag] = vhist[lag - 1]
+        vhist[1:] = vhist[:-1]  # one overlapping move (numba copies through a temporary)
         vhist[0] = y[6:12]
     return y, vhist

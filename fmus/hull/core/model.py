@@ -27,10 +27,11 @@ from fmus.common.errors import ConvergenceError, ParameterError, require
 from fmus.hull.core.config import HullConfig
 from fmus.hull.core.database import HydroDatabase
 from fmus.hull.core.filter_bank import WaveFilterBank
-from fmus.hull.core.kernels import SWITCH_LINEAR_MOORING, HullArrays, macro_step, pack_radiation
+from fmus.hull.core.kernels import SWITCH_LINEAR_MOORING, HullArrays, pack_radiation
 from fmus.hull.core.kinematics import point_kinematics, point_loads, rigid_body_mass_matrix
 from fmus.hull.core.parameters import HullParameters
 from fmus.hull.core.radiation import convolution_tables
+from fmus.hull.core.step_kernels import STEP_BAD_FORCES, STEP_NON_FINITE, hull_step
 
 LOG = logging.getLogger(__name__)
 
@@ -147,6 +148,7 @@ class HullModel:
                                   0 if params.mooring_stiffness is None else 1, int(params.plate_excitation)],
                                  dtype=np.int64)
         self.k_moor = np.zeros((6, 6)) if params.mooring_stiffness is None else params.mooring_stiffness
+        self._no_forces = np.zeros((self.n_fairleads, 3))  # absent fairlead forces (the kernels only read it)
         self.mass = float("nan")
         self._current_cache: tuple | None = None
         LOG.info("hull model: dt %.3f s, %d RK4 sub-steps, %d radiation lags, %d wave channels",
@@ -241,33 +243,37 @@ class HullModel:
         """
         if abs(dt - self.dt) > 1e-9 * self.dt:
             raise ParameterError("step_size", dt, f"= {self.dt} s (the step the wave filters were built for)")
-        buf = np.empty_like(state.eta_buffer)
-        buf[1:] = state.eta_buffer[:-1]
-        buf[0] = inputs.eta_preview
-        channels = self.filters.channels(buf)
         depths, speeds = self._current(inputs)
-        if self.switches[SWITCH_LINEAR_MOORING] == 0:
-            forces = np.zeros((self.n_fairleads, 3)) if inputs.fairlead_forces is None else inputs.fairlead_forces
+        mode0 = self.switches[SWITCH_LINEAR_MOORING] == 0
+        forces = inputs.fairlead_forces if mode0 else None
+        if forces is None:
+            forces = self._no_forces
+        else:
             forces = np.ascontiguousarray(forces, dtype=float)
-            if forces.shape != (self.n_fairleads, 3) or not np.all(np.isfinite(forces)):
+            if forces.shape != (self.n_fairleads, 3):
                 raise ParameterError("fairlead forces", forces.shape,
                                      f"finite array of shape ({self.n_fairleads}, 3) [N]", f"at t = {t:.3f} s")
-        else:
-            forces = np.zeros((self.n_fairleads, 3))
-        y, vhist = macro_step(state.y, state.velocity_history, self.dt, self.n_sub, channels, self.arrays, depths,
-                              speeds, forces)
-        if not np.all(np.isfinite(y[:12])):
+        fb = self.filters
+        y, vhist, buf, status = hull_step(state.y, state.velocity_history, state.eta_buffer, float(inputs.eta_preview),
+                                          fb.bank, fb.sub_times.size, self.dt, self.n_sub, self.arrays, depths,
+                                          speeds, forces, mode0)
+        if status == STEP_BAD_FORCES:
+            raise ParameterError("fairlead forces", forces.shape, f"finite array of shape ({self.n_fairleads}, 3) [N]",
+                                 f"at t = {t:.3f} s")
+        if status == STEP_NON_FINITE:
             raise ConvergenceError("hull state became non-finite (check step size and inputs)", time=t)
         return HullState(t + dt, y, vhist, buf)
 
     def _current(self, inputs: HullInputs) -> tuple[np.ndarray, np.ndarray]:
         """Current nodes as the kernels need them (validated once per distinct input)."""
-        key = (np.asarray(inputs.current_depths, dtype=float), np.asarray(inputs.current_speeds, dtype=float))
+        depths = np.asarray(inputs.current_depths, dtype=float)
+        speeds = np.asarray(inputs.current_speeds, dtype=float)
+        key = depths.tobytes() + speeds.tobytes()  # the same bits: the same profile
         cached = self._current_cache
-        if cached is not None and np.array_equal(cached[0], key[0]) and np.array_equal(cached[1], key[1]):
-            return cached[2], cached[3]
-        profile = CurrentProfile.from_padded(*key)
-        self._current_cache = (key[0].copy(), key[1].copy(), profile.depths, profile.speeds)
+        if cached is not None and cached[0] == key:
+            return cached[1], cached[2]
+        profile = CurrentProfile.from_padded(depths, speeds)
+        self._current_cache = (key, profile.depths, profile.speeds)
         return profile.depths, profile.speeds
 
     def outputs(self, state: HullState) -> HullOutputs:

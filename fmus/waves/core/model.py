@@ -8,6 +8,7 @@ which is regenerated identically from the parameters and seed.
 from __future__ import annotations
 
 import logging
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -276,12 +277,39 @@ class WaveModel:
         if t > record.covers - self.params.preview_time + 1e-6 * max(1.0, abs(t)):  # round-off in t is fine
             raise ParameterError("time", t, f"<= {record.covers - self.params.preview_time:g} s",
                                  "beyond the stop time the record was synthesised for")
+        t = float(t)
+        ramp = _ramp_scalar(t, self.params.preview_time, self.params.ramp_time)
+        later = t + self.params.preview_time
         return WaveOutputs(
-            eta=self.elevation(t, record),
-            eta_preview=self.elevation(t + self.params.preview_time, record),
+            eta=ramp * _hermite_scalar(record, t),
+            eta_preview=_ramp_scalar(later, self.params.preview_time, self.params.ramp_time)
+            * _hermite_scalar(record, later),
             current_depths=self._current_depths,
-            current_speeds=self.ramp(t) * self._current_speeds,
+            current_speeds=ramp * self._current_speeds,
         )
+
+def _ramp_scalar(t: float, preview_time: float, ramp_time: float) -> float:
+    """:meth:`WaveModel.ramp` at one time [s], in Python floats (the same bits, without numpy's
+    per-call cost: the outputs are computed every step)."""
+    s = min(max((t - preview_time) / max(ramp_time, 1e-300), 0.0), 1.0)
+    return 0.5 * (1.0 - math.cos(math.pi * s))
+
+
+def _hermite_scalar(record: WaveRecord, t: float) -> float:
+    """:func:`_hermite` at one time [s], in Python floats (the same arithmetic in the same order)."""
+    dt = record.grid.dt
+    n = record.grid.n
+    s = t / dt
+    i = math.floor(s)
+    u = s - i
+    i0 = i % n
+    i1 = (i0 + 1) % n
+    y0, y1 = float(record.eta[i0]), float(record.eta[i1])
+    m0, m1 = float(record.eta_rate[i0]) * dt, float(record.eta_rate[i1]) * dt
+    u2 = u * u
+    u3 = u2 * u
+    return (2 * u3 - 3 * u2 + 1) * y0 + (u3 - 2 * u2 + u) * m0 + (-2 * u3 + 3 * u2) * y1 + (u3 - u2) * m1
+
 
 def _spectral_derivative(x: np.ndarray, grid: FrequencyGrid) -> np.ndarray:
     """Time derivative of a periodic record by FFT [unit/s]."""
