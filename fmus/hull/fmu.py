@@ -119,6 +119,13 @@ def build_resources(config: Path) -> tuple[dict[str, Path], dict]:
     return extra, {"hull_file": f"hull/{config.name}", "fairleads": int(hull.fairleads.shape[0])}
 
 
+def span(indices: np.ndarray) -> slice | np.ndarray:
+    """Consecutive value references as a slice (a view of the variable array, no gather), else as they are."""
+    if indices.size and np.array_equal(indices, np.arange(indices[0], indices[0] + indices.size)):
+        return slice(int(indices[0]), int(indices[0]) + int(indices.size))
+    return indices
+
+
 class DdmsHull(DdmsSlave):
     """DDMS hull: 6-DOF Cummins equation with radiation memory, wave filters, drag and fairlead loads."""
 
@@ -129,13 +136,13 @@ class DdmsHull(DdmsSlave):
         super().__init__(**kwargs)
         io = self.io
         self.n_fairleads = n = sum(1 for v in io.table if v.name.startswith("fairlead_") and v.name.endswith("_fx"))
-        self._depths = io.indices(f"current_depth_{k}" for k in range(1, PROFILE_NODES + 1))
-        self._speeds = io.indices(f"current_speed_{k}" for k in range(1, PROFILE_NODES + 1))
-        self._forces = io.indices(f"fairlead_{k}_{c}" for k in range(1, n + 1) for c in ("fx", "fy", "fz"))
-        self._pos = io.indices(DOFS)
-        self._vel = io.indices(f"{d}_velocity" for d in DOFS)
-        self._fpos = io.indices(f"fairlead_{k}_{c}" for k in range(1, n + 1) for c in ("x", "y", "z"))
-        self._fvel = io.indices(f"fairlead_{k}_{c}" for k in range(1, n + 1) for c in ("vx", "vy", "vz"))
+        self._depths = span(io.indices(f"current_depth_{k}" for k in range(1, PROFILE_NODES + 1)))
+        self._speeds = span(io.indices(f"current_speed_{k}" for k in range(1, PROFILE_NODES + 1)))
+        self._forces = span(io.indices(f"fairlead_{k}_{c}" for k in range(1, n + 1) for c in ("fx", "fy", "fz")))
+        self._pos = span(io.indices(DOFS))
+        self._vel = span(io.indices(f"{d}_velocity" for d in DOFS))
+        self._fpos = span(io.indices(f"fairlead_{k}_{c}" for k in range(1, n + 1) for c in ("x", "y", "z")))
+        self._fvel = span(io.indices(f"fairlead_{k}_{c}" for k in range(1, n + 1) for c in ("vx", "vy", "vz")))
         self.model = None
         self.state = None
         self.trim_load = None
@@ -196,8 +203,9 @@ class DdmsHull(DdmsSlave):
                 self.trim_load = forces.copy()
                 self._trimmed_with = self.trim_load
                 self.state = state
-            inputs = HullInputs(eta_preview=io["eta_preview"], current_depths=io.real[self._depths].copy(),
-                                current_speeds=io.real[self._speeds].copy(), fairlead_forces=forces.copy())
+            # the model keeps none of these arrays (it copies what it keeps): views of the inputs will do
+            inputs = HullInputs(eta_preview=io["eta_preview"], current_depths=io.real[self._depths],
+                                current_speeds=io.real[self._speeds], fairlead_forces=forces)
             self.state = self.model.step(current_time, step_size, inputs, self.state)
             out = self.model.outputs(self.state)
             self._write(out.position, out.velocity, out.fairlead_positions, out.fairlead_velocities)

@@ -120,3 +120,12 @@ def test_interp_scalar_is_numpys_interp_bit_for_bit():
         got, want = kernels.interp_scalar(float(x), xp, fp), np.interp(x, xp, fp)
         assert got == want or (np.isnan(got) and np.isnan(want)), x
     assert kernels.interp_scalar(3.0, xp[:1], fp[:1]) == np.interp(3.0, xp[:1], fp[:1])
+
+
+def test_memory_history_in_one_pass_gives_the_same_bits(spar_db):  # noqa: F811
+    tab = convolution_tables(spar_db, 0.1, 60.0, np.full(6, 1e7))
+    packed = kernels.pack_radiation(tab.kernels, tab.pairs)
+    hist = RNG.normal(size=(tab.n_lag, 6))
+    out = np.full((3, 6), np.nan)
+    kernels.memory_history_into(hist, packed, tab.pairs, out)
+    assert np.array_equal(out, kernels.memory_history_packed(hist, packed, tab.pairs))

@@ -37,7 +37,7 @@ LOG = logging.getLogger(__name__)
 #: norm: round-off (docs/hull_model.md, "Wave filter bank through a row basis").
 ROW_TOLERANCE = 1e-12
 #: The basis is used when it needs at most this fraction of the plain bank's multiply-adds.
-COMPRESSION_GAIN = 0.0
+COMPRESSION_GAIN = 0.8
 
 
 def aranha_damping(omega: np.ndarray, drift: np.ndarray, g: float) -> np.ndarray:

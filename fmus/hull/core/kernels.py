@@ -128,7 +128,19 @@ def fir_apply(taps: np.ndarray, buffer: np.ndarray) -> np.ndarray:
 def viscous_loads(x: np.ndarray, v: np.ndarray, ch: np.ndarray, strips: np.ndarray, strip_channels: np.ndarray,
                   plates: np.ndarray, plate_channels: np.ndarray, current_depths: np.ndarray,
                   current_speeds: np.ndarray, wave_dir: np.ndarray, drag: int, plate_excitation: int) -> np.ndarray:
-    """Morison drag on strips, and the heave-plate loads (Prislin form) without the plate added mass.
+    """:func:`add_viscous_loads` into a new array, shape (6,) [N, N m]."""
+    out = np.zeros(6)
+    add_viscous_loads(x, v, ch, strips, strip_channels, plates, plate_channels, current_depths, current_speeds,
+                      wave_dir, drag, plate_excitation, out)
+    return out
+
+
+@njit(cache=True)
+def add_viscous_loads(x: np.ndarray, v: np.ndarray, ch: np.ndarray, strips: np.ndarray, strip_channels: np.ndarray,
+                      plates: np.ndarray, plate_channels: np.ndarray, current_depths: np.ndarray,
+                      current_speeds: np.ndarray, wave_dir: np.ndarray, drag: int, plate_excitation: int,
+                      out: np.ndarray) -> None:
+    """Add the Morison drag on strips, and the heave-plate loads (Prislin form) without the plate added mass.
 
     Plate load along the rotated normal n: ``drag * 0.5 rho cd L^2 |U| U + plate_excitation * rho ca L^3
     (a_w . n)`` with U the relative normal velocity and a_w the wave particle acceleration (the body
@@ -149,15 +161,12 @@ def viscous_loads(x: np.ndarray, v: np.ndarray, ch: np.ndarray, strips: np.ndarr
     drag, plate_excitation : int
         1 to include the viscous drag (strips and plates), the plates' wave-acceleration term.
 
-    Returns
-    -------
-    ndarray, shape (6,)
-        Load about the reference point [N, N m].
+    out : ndarray, shape (6,)
+        Load about the reference point the viscous load is added to [N, N m].
     """
     r = rotation_matrix(x[3:])
     dr = rotation_rate(x[3:], v[3:])
     cb, sb = wave_dir[0], wave_dir[1]
-    out = np.zeros(6)
     if drag == 1:
         for s in range(strips.shape[0]):
             bx, by, bz = strips[s, 0], strips[s, 1], strips[s, 2]
@@ -183,7 +192,7 @@ def viscous_loads(x: np.ndarray, v: np.ndarray, ch: np.ndarray, strips: np.ndarr
             out[4] += pz * fx - px * fz
             out[5] += px * fy - py * fx
     if drag == 0 and plate_excitation == 0:
-        return out
+        return
     for q in range(plates.shape[0]):
         bx, by, bz = plates[q, 0], plates[q, 1], plates[q, 2]
         px = r[0, 0] * bx + r[0, 1] * by + r[0, 2] * bz
@@ -211,7 +220,6 @@ def viscous_loads(x: np.ndarray, v: np.ndarray, ch: np.ndarray, strips: np.ndarr
         out[3] += py * fz - pz * fy
         out[4] += pz * fx - px * fz
         out[5] += px * fy - py * fx
-    return out
 
 
 @njit(cache=True)
@@ -230,6 +238,28 @@ def memory_history(vhist: np.ndarray, kernels: np.ndarray, pairs: np.ndarray) ->
                 acc += kernels[c, lag, i, j] * vhist[lag, j]
             out[c, i] += acc
     return out
+
+
+@njit(cache=True)
+def memory_history_into(vhist: np.ndarray, packed: np.ndarray, pairs: np.ndarray, out: np.ndarray) -> None:
+    """:func:`memory_history_packed` into ``out`` (3, 6), the three stage offsets in one pass over
+    the history (each sum in the same order: the same bits)."""
+    out[:, :] = 0.0
+    n_lag = vhist.shape[0]
+    for p in range(pairs.shape[0]):
+        i = pairs[p, 0]
+        j = pairs[p, 1]
+        a0 = 0.0
+        a1 = 0.0
+        a2 = 0.0
+        for lag in range(n_lag):
+            vl = vhist[lag, j]
+            a0 += packed[0, p, lag] * vl
+            a1 += packed[1, p, lag] * vl
+            a2 += packed[2, p, lag] * vl
+        out[0, i] += a0
+        out[1, i] += a1
+        out[2, i] += a2
 
 
 def pack_radiation(kernels: np.ndarray, pairs: np.ndarray) -> np.ndarray:
@@ -259,9 +289,29 @@ def memory_history_packed(vhist: np.ndarray, packed: np.ndarray, pairs: np.ndarr
 
 
 @njit(cache=True)
+def _sub_matvec(a: np.ndarray, x: np.ndarray, out: np.ndarray) -> None:
+    """``out -= a @ x`` for a (6, 6) matrix, in a fixed order (no BLAS call)."""
+    for i in range(6):
+        acc = 0.0
+        for j in range(6):
+            acc += a[i, j] * x[j]
+        out[i] -= acc
+
+
+@njit(cache=True)
 def cummins_rhs(y: np.ndarray, ch: np.ndarray, mu_hist: np.ndarray, mu_stage: np.ndarray, hk: HullArrays,
                 current_depths: np.ndarray, current_speeds: np.ndarray, f_moor: np.ndarray) -> np.ndarray:
-    """dy/dt of the Cummins equation.
+    """:func:`cummins_rhs_into` into a new array, shape (14,)."""
+    dy = np.empty(14)
+    cummins_rhs_into(y, ch, mu_hist, mu_stage, hk, current_depths, current_speeds, f_moor, np.empty(6), dy)
+    return dy
+
+
+@njit(cache=True)
+def cummins_rhs_into(y: np.ndarray, ch: np.ndarray, mu_hist: np.ndarray, mu_stage: np.ndarray, hk: HullArrays,
+                     current_depths: np.ndarray, current_speeds: np.ndarray, f_moor: np.ndarray, force: np.ndarray,
+                     dy: np.ndarray) -> None:
+    """dy/dt of the Cummins equation, written into ``dy``.
 
     ``(M + A_inf) x'' = F_static - C x - B_lin x' - mu + F_exc + F_drift - F_WD + F_visc + F_moor``
     with the memory force ``mu = mu_hist + mu_stage @ x'`` and the wave drift damping
@@ -284,10 +334,10 @@ def cummins_rhs(y: np.ndarray, ch: np.ndarray, mu_hist: np.ndarray, mu_stage: np
     f_moor : ndarray, shape (6,)
         Mooring load: held fairlead forces reduced to the reference point (mode 0) or the constant
         part F0 (mode 1, plus ``-hk.k_moor @ x``).
-
-    Returns
-    -------
-    ndarray, shape (14,)
+    force : ndarray, shape (6,)
+        Scratch (the total load on the body at the end) [N, N m].
+    dy : ndarray, shape (14,)
+        Out: dy/dt.
     """
     switches = hk.switches
     drift_rows = hk.drift_rows
@@ -296,12 +346,13 @@ def cummins_rhs(y: np.ndarray, ch: np.ndarray, mu_hist: np.ndarray, mu_stage: np
     lowpass_time = hk.lowpass_time
     x = y[0:6]
     v = y[6:12]
-    lp = y[12:14]
-    dy = np.empty_like(y)
-    dy[0:6] = v
-    force = hk.f_static - hk.stiffness @ x - hk.damping @ v + ch[0:6] + f_moor - mu_hist - mu_stage @ v
+    for i in range(6):
+        force[i] = hk.f_static[i] + ch[i] + f_moor[i] - mu_hist[i]
+    _sub_matvec(hk.stiffness, x, force)
+    _sub_matvec(hk.damping, v, force)
+    _sub_matvec(mu_stage, v, force)
     if switches[SWITCH_LINEAR_MOORING] == 1:
-        force -= hk.k_moor @ x
+        _sub_matvec(hk.k_moor, x, force)
     if switches[SWITCH_DRIFT] == 1:
         for d in range(6):
             if drift_rows[d, 0] >= 0:
@@ -310,21 +361,55 @@ def cummins_rhs(y: np.ndarray, ch: np.ndarray, mu_hist: np.ndarray, mu_stage: np
     if switches[SWITCH_DRIFT_DAMPING] == 1 and damping_rows[0] >= 0:
         b_wd = ch[damping_rows[0]] ** 2 + ch[damping_rows[1]] ** 2
         surface_current = interp_scalar(0.0, current_depths, current_speeds)
-        slow_x, slow_y = (lp[0], lp[1]) if lowpass_time > 0.0 else (v[0], v[1])
+        slow_x, slow_y = (y[12], y[13]) if lowpass_time > 0.0 else (v[0], v[1])
         along = (slow_x - surface_current) * wave_dir[0] + slow_y * wave_dir[1]
         force[0] -= b_wd * along * wave_dir[0]
         force[1] -= b_wd * along * wave_dir[1]
     if switches[SWITCH_DRAG] == 1 or switches[SWITCH_PLATE_EXCITATION] == 1:
-        force += viscous_loads(x, v, ch, hk.strips, hk.strip_channels, hk.plates, hk.plate_channels, current_depths,
-                               current_speeds, wave_dir, switches[SWITCH_DRAG], switches[SWITCH_PLATE_EXCITATION])
-    dy[6:12] = hk.minv @ force
+        add_viscous_loads(x, v, ch, hk.strips, hk.strip_channels, hk.plates, hk.plate_channels, current_depths,
+                          current_speeds, wave_dir, switches[SWITCH_DRAG], switches[SWITCH_PLATE_EXCITATION], force)
+    for i in range(6):
+        dy[i] = v[i]
+        acc = 0.0
+        for j in range(6):
+            acc += hk.minv[i, j] * force[j]
+        dy[6 + i] = acc
     if lowpass_time > 0.0:
-        dy[12] = (v[0] - lp[0]) / lowpass_time
-        dy[13] = (v[1] - lp[1]) / lowpass_time
+        dy[12] = (v[0] - y[12]) / lowpass_time
+        dy[13] = (v[1] - y[13]) / lowpass_time
     else:
         dy[12] = 0.0
         dy[13] = 0.0
-    return dy
+
+
+@njit(cache=True)
+def fairlead_load(angles: np.ndarray, fairlead_points: np.ndarray, fairlead_forces: np.ndarray,
+                  out: np.ndarray) -> None:
+    """Load of the fairlead forces about the reference point at the body angles, into ``out`` (6,).
+
+    Parameters
+    ----------
+    angles : ndarray, shape (3,)
+        Roll, pitch, yaw [rad].
+    fairlead_points : ndarray, shape (n_f, 3)
+        Body-frame fairlead positions [m].
+    fairlead_forces : ndarray, shape (n_f, 3)
+        Global forces [N].
+    """
+    r = rotation_matrix(angles)
+    out[:] = 0.0
+    for q in range(fairlead_points.shape[0]):
+        bx, by, bz = fairlead_points[q, 0], fairlead_points[q, 1], fairlead_points[q, 2]
+        ax = r[0, 0] * bx + r[0, 1] * by + r[0, 2] * bz
+        ay = r[1, 0] * bx + r[1, 1] * by + r[1, 2] * bz
+        az = r[2, 0] * bx + r[2, 1] * by + r[2, 2] * bz
+        fx, fy, fz = fairlead_forces[q, 0], fairlead_forces[q, 1], fairlead_forces[q, 2]
+        out[0] += fx
+        out[1] += fy
+        out[2] += fz
+        out[3] += ay * fz - az * fy
+        out[4] += az * fx - ax * fz
+        out[5] += ax * fy - ay * fx
 
 
 @njit(cache=True)
@@ -355,31 +440,45 @@ def macro_step(y: np.ndarray, vhist: np.ndarray, dt: float, n_sub: int, channels
     Returns
     -------
     y, vhist : ndarray
-        At t + dt.
+        At t + dt (new arrays).
     """
-    fairlead_points = hk.fairlead_points
     rad_stage = hk.rad_stage
     h = dt / n_sub
     y = y.copy()
-    vhist = vhist.copy()
+    n_lag = vhist.shape[0]
+    history = vhist  # the input is never written
+    work_a = np.empty_like(vhist)
+    work_b = np.empty_like(vhist) if n_sub > 1 else work_a
     f_moor = hk.f_moor0.copy()
+    mu = np.empty((3, 6))
+    force = np.empty(6)
+    stage = np.empty(14)
+    k1 = np.empty(14)
+    k2 = np.empty(14)
+    k3 = np.empty(14)
+    k4 = np.empty(14)
     for k in range(n_sub):
         if hk.switches[SWITCH_LINEAR_MOORING] == 0:
-            r = rotation_matrix(y[3:6])
-            f_moor[:] = 0.0
-            for q in range(fairlead_points.shape[0]):
-                arm = r @ fairlead_points[q]
-                f_moor[0:3] += fairlead_forces[q]
-                f_moor[3:6] += np.cross(arm, fairlead_forces[q])
-        mu = memory_history_packed(vhist, hk.rad_kernels, hk.rad_pairs)
+            fairlead_load(y[3:6], hk.fairlead_points, fairlead_forces, f_moor)
+        memory_history_into(history, hk.rad_kernels, hk.rad_pairs, mu)
         c0 = channels[2 * k]
         c1 = channels[2 * k + 1]
         c2 = channels[2 * k + 2]
-        k1 = cummins_rhs(y, c0, mu[0], rad_stage[0], hk, current_depths, current_speeds, f_moor)
-        k2 = cummins_rhs(y + 0.5 * h * k1, c1, mu[1], rad_stage[1], hk, current_depths, current_speeds, f_moor)
-        k3 = cummins_rhs(y + 0.5 * h * k2, c1, mu[1], rad_stage[1], hk, current_depths, current_speeds, f_moor)
-        k4 = cummins_rhs(y + h * k3, c2, mu[2], rad_stage[2], hk, current_depths, current_speeds, f_moor)
-        y += h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
-        vhist[1:] = vhist[:-1]  # one overlapping move (numba copies through a temporary)
-        vhist[0] = y[6:12]
-    return y, vhist
+        cummins_rhs_into(y, c0, mu[0], rad_stage[0], hk, current_depths, current_speeds, f_moor, force, k1)
+        for i in range(14):
+            stage[i] = y[i] + 0.5 * h * k1[i]
+        cummins_rhs_into(stage, c1, mu[1], rad_stage[1], hk, current_depths, current_speeds, f_moor, force, k2)
+        for i in range(14):
+            stage[i] = y[i] + 0.5 * h * k2[i]
+        cummins_rhs_into(stage, c1, mu[1], rad_stage[1], hk, current_depths, current_speeds, f_moor, force, k3)
+        for i in range(14):
+            stage[i] = y[i] + h * k3[i]
+        cummins_rhs_into(stage, c2, mu[2], rad_stage[2], hk, current_depths, current_speeds, f_moor, force, k4)
+        for i in range(14):
+            y[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
+        # the history one sub-step on, newest first, into the other work buffer
+        shifted = work_a if k % 2 == 0 else work_b
+        shifted[1:] = history[:n_lag - 1]
+        shifted[0] = y[6:12]
+        history = shifted
+    return y, history

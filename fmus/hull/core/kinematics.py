@@ -69,9 +69,24 @@ def point_kinematics(position: np.ndarray, velocity: np.ndarray, points: np.ndar
     positions, velocities : ndarray, shape (n, 3)
         Global [m] and [m/s].
     """
-    r = rotation_matrix(np.ascontiguousarray(position[3:], dtype=float))
-    dr = rotation_rate(np.ascontiguousarray(position[3:], dtype=float), np.ascontiguousarray(velocity[3:], dtype=float))
-    return position[:3] + points @ r.T, velocity[:3] + points @ dr.T
+    return _point_kinematics(np.ascontiguousarray(position, dtype=float), np.ascontiguousarray(velocity, dtype=float),
+                             np.ascontiguousarray(points, dtype=float))
+
+
+@njit(cache=True)
+def _point_kinematics(position: np.ndarray, velocity: np.ndarray, points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`point_kinematics` compiled: ``x_ref + R p`` and ``v_ref + (dR/dt) p`` in a fixed order."""
+    r = rotation_matrix(position[3:6])
+    dr = rotation_rate(position[3:6], velocity[3:6])
+    n = points.shape[0]
+    pos = np.empty((n, 3))
+    vel = np.empty((n, 3))
+    for q in range(n):
+        px, py, pz = points[q, 0], points[q, 1], points[q, 2]
+        for i in range(3):
+            pos[q, i] = position[i] + (r[i, 0] * px + r[i, 1] * py + r[i, 2] * pz)
+            vel[q, i] = velocity[i] + (dr[i, 0] * px + dr[i, 1] * py + dr[i, 2] * pz)
+    return pos, vel
 
 
 def point_loads(position: np.ndarray, points: np.ndarray, forces: np.ndarray) -> np.ndarray:

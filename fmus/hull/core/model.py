@@ -272,7 +272,7 @@ class HullModel:
         cached = self._current_cache
         if cached is not None and cached[0] == key:
             return cached[1], cached[2]
-        profile = CurrentProfile.from_padded(depths, speeds)
+        profile = CurrentProfile.from_padded(depths.copy(), speeds.copy())  # the inputs may be views
         self._current_cache = (key, profile.depths, profile.speeds)
         return profile.depths, profile.speeds
 
