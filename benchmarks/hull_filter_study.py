@@ -8,7 +8,9 @@ For several memory lengths T_m of the wave filters: the largest in-band error of
 Case 2 JONSWAP records over the waves' band 0.5-5 w_p (D held at its last database value above it;
 the share of the mean drift from above the database's band is printed). For several truncation
 times of K(t): decay ratio, Ogilvie errors, and the passivity of the discrete memory (min
-eigenvalue of Re K(iw) over 0.005-3 rad/s, relative to max B) at the 0.2-s RK4 sub-step.
+eigenvalue of Re K(iw) over 0.005-3 rad/s, relative to max B) at the 0.2-s RK4 sub-step. The
+filter bank through its row basis (``--basis-only``: only this): basis size, cost and channel
+errors against the plain bank for three tolerances.
 """
 
 from __future__ import annotations
@@ -81,15 +83,63 @@ def passivity(db, memory_time: float) -> tuple[float, float, float]:
     return float(eig[inside].min()), float(eig.min()), float(w[np.argmin(eig)])
 
 
+def basis_errors(db, config, tolerance: float) -> dict[str, float]:
+    """The bank through its row basis at ``tolerance`` against the plain bank on a Case 1 record.
+
+    Returns the basis size, the share of the plain bank's multiply-adds, and the largest error of a
+    wave channel over 2000 steps of a Case 1 record (all rows, all sub-times) relative to that
+    channel's std over the record (channels with a std below 1e-9 of the largest of their kind,
+    e.g. the sway excitation of head seas, are left out).
+    """
+    import fmus.hull.core.filter_bank as filter_bank
+
+    saved = filter_bank.ROW_TOLERANCE
+    filter_bank.ROW_TOLERANCE = tolerance
+    try:
+        bank = WaveFilterBank(db, config, HullParameters(eta_preview_at_step_end=True), 0.2)
+    finally:
+        filter_bank.ROW_TOLERANCE = saved
+    rec = Record.irregular(3.96, 9.0, 2.0, duration=3000.0, seed=1, start=0.0, ramp=1.0, w_max=2.5 * np.pi)
+    eta = rec(np.arange(2000 + bank.n_buf) * 0.2)
+    buffers = np.lib.stride_tricks.sliding_window_view(eta, bank.n_buf)[:, ::-1]  # newest first
+    plain = buffers @ bank.flat_taps.T
+    got = np.array([bank.channels(b).ravel() for b in buffers])
+    std = plain.std(axis=0)
+    keep = std > 1e-9 * std.max()
+    fb = bank.bank
+    madds = fb.basis.shape[0] * (bank.n_buf + fb.lowrank_rows.size) + fb.full_rows.size * bank.n_buf
+    return {"basis": fb.basis.shape[0], "rows_on_basis": fb.lowrank_rows.size, "plain_rows": fb.full_rows.size,
+            "share": madds / bank.flat_taps.size, "residual": bank.basis_residual,
+            "error": float(np.max(np.abs(got - plain)[:, keep] / std[keep]))}
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--hull", type=Path, default=None)
+    parser.add_argument("--basis-only", action="store_true", help="only the row-basis study")
     args = parser.parse_args()
     logging.basicConfig(level=logging.WARNING)
     path = args.hull or write_spar_toml(Path("/tmp/hull_filter_study"))
     config = load_hull_config(path)
     db = load_database(config.database_path)
     print(f"hull file {path}")
+    print("filter bank through a row basis (ROW_TOLERANCE), against the plain bank on a Case 1 record:")
+    for tolerance in (1e-6, 1e-9, 1e-12):
+        e = basis_errors(db, config, tolerance)
+        print(f"  tolerance {tolerance:.0e}: basis {e['basis']} for {e['rows_on_basis']} rows ({e['plain_rows']} plain "
+              f"rows), {100 * e['share']:.1f} % of the plain multiply-adds, largest row residual "
+              f"{e['residual']:.2e}, largest channel error / channel std {e['error']:.2e}")
+    taps = WaveFilterBank(db, config, HullParameters(eta_preview_at_step_end=True), 0.2).flat_taps
+    size = np.abs(taps)
+    peak = size.max(axis=1, keepdims=True)
+    for level in (1e-3, 1e-4, 1e-6):
+        above = size > level * peak
+        first, last = above.argmax(axis=1), taps.shape[1] - 1 - above[:, ::-1].argmax(axis=1)
+        need = (last - first + 1)[peak[:, 0] > 0]
+        print(f"  FIR lengths by need: taps between the first and last above {level:.0e} of the row's peak: mean "
+              f"{need.mean():.0f}, max {need.max()} of {taps.shape[1]}")
+    if args.basis_only:
+        return
     print("wave filters (T_c = T_p - dt = 59.8 s unless T_m is smaller, then T_c = T_m):")
     for t_m in (20.0, 30.0, 40.0, 60.0):
         params = HullParameters(wave_filter_memory_time=t_m, wave_filter_causal_time=min(t_m, 59.8))

@@ -30,6 +30,10 @@ def test_bank_through_its_basis_is_the_plain_bank_to_round_off(spar_db, spar_con
     params = HullParameters(eta_preview_at_step_end=True)
     bank = WaveFilterBank(spar_db, spar_config, params, 0.2)
     assert bank.basis_residual <= ROW_TOLERANCE
+    fb = bank.bank  # the database-band rows go through a basis much smaller than their number; drift rows plain
+    assert fb.lowrank_rows.size == bank.sub_times.size * bank.n_linear
+    assert 0 < fb.basis.shape[0] < 0.5 * fb.lowrank_rows.size
+    assert fb.full_rows.size == bank.sub_times.size * (bank.n_rows - bank.n_linear)
     applied = bank.applied_taps()
     rel = np.linalg.norm(applied - bank.taps, axis=2) / np.maximum(np.linalg.norm(bank.taps, axis=2), 1e-300)
     assert rel.max() <= 10 * ROW_TOLERANCE
