@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Per-step cost of the hull and waves cores of the coupled DDMS run, and before/after ratios.
 
-    python benchmarks/hull_step.py [--duration 600] [--base DIR] [--repeat 3] [--json FILE]
+    python benchmarks/hull_step.py [--duration 600] [--base DIR] [--repeat 3] [--coupled] [--json FILE]
 
 One measurement: the Case 1 waves core (wave groups, seed 1) and the DDMS hull core (the coupled
 run's parameters) stepped at 0.2 s as the coupled run does (waves outputs at t + dt, hull step,
@@ -14,6 +14,10 @@ final state (when the revision has them).
 ``--base DIR``: the same measurement also on the checkout DIR (e.g. ``git archive`` of the base
 revision), each in a fresh process, alternating, ``--repeat`` times; the ratios base / this tree
 are the medians of the per-repeat ratios (the machine is shared: compare ratios, not times).
+
+``--coupled``: the same comparison inside the coupled direct-core loop of each checkout's
+benchmarks/profile_coupled.py (waves, hull and the 12-line mooring, its timers around each call):
+there the mooring's work between two hull steps evicts the hull's arrays from the caches.
 """
 
 from __future__ import annotations
@@ -189,11 +193,29 @@ def pieces(hull, state, reps: int = 500) -> dict:
     }
 
 
-def _child(path: str | None, duration: float) -> dict:
+def measure_coupled(duration: float) -> dict:
+    """The hull and waves parts of the coupled direct-core loop (benchmarks/profile_coupled.py of the
+    checkout on ``PYTHONPATH``: its timers, mooring included) [us per step]."""
+    checkout = Path(os.environ.get("PYTHONPATH", str(ROOT)).split(os.pathsep)[0])
+    sys.path.insert(0, str(checkout / "benchmarks"))
+    from profile_coupled import profile_cores
+
+    cores = profile_cores(duration)[0]["seconds"]
+    n = int(round(duration / DT))
+    hull = sum(v for k, v in cores.items() if k.startswith("hull"))
+    waves = sum(v for k, v in cores.items() if k.startswith("waves"))
+    step = sum(v for k, v in cores.items() if not k.startswith("set-up"))
+    return {"steps": n, "per_step_us": {"waves outputs": 1e6 * waves / n, "hull step": 1e6 * hull / n,
+                                        "hull + waves": 1e6 * (hull + waves) / n, "whole coupled step": 1e6 * step / n},
+            "parts_us": {k: 1e6 * v / n for k, v in cores.items()}}
+
+
+def _child(path: str | None, duration: float, coupled: bool) -> dict:
     env = dict(os.environ)
     env["PYTHONPATH"] = path if path else str(ROOT)
-    out = subprocess.run([sys.executable, str(Path(__file__)), "--duration", str(duration), "--child"],
-                         env=env, cwd=path or str(ROOT), check=True, capture_output=True, text=True)
+    command = [sys.executable, str(Path(__file__)), "--duration", str(duration), "--child"]
+    out = subprocess.run(command + (["--coupled"] if coupled else []), env=env, cwd=path or str(ROOT), check=True,
+                         capture_output=True, text=True)
     return json.loads(out.stdout.strip().splitlines()[-1])
 
 
@@ -203,20 +225,23 @@ def main() -> None:
     parser.add_argument("--base", type=str, default=None, help="checkout of the base revision")
     parser.add_argument("--repeat", type=int, default=3)
     parser.add_argument("--json", type=Path, default=ROOT / "benchmarks" / "results" / "hull_step.json")
+    parser.add_argument("--coupled", action="store_true",
+                        help="time the hull and waves inside the coupled direct-core loop (mooring included)")
     parser.add_argument("--child", action="store_true", help=argparse.SUPPRESS)
     args = parser.parse_args()
     logging.basicConfig(level=logging.WARNING)
+    run = measure_coupled if args.coupled else measure
     if args.child:
-        print(json.dumps(measure(args.duration)))
+        print(json.dumps(run(args.duration)))
         return
     if args.base is None:
-        result = measure(args.duration)
+        result = run(args.duration)
         print(json.dumps(result, indent=2))
     else:
         runs = []
         for r in range(args.repeat):
-            base = _child(args.base, args.duration)
-            this = _child(None, args.duration)
+            base = _child(args.base, args.duration, args.coupled)
+            this = _child(None, args.duration, args.coupled)
             runs.append({"base": base, "this": this, "load": os.getloadavg()[0]})
             print(f"repeat {r + 1}: base {base['per_step_us']}  this {this['per_step_us']}", file=sys.stderr)
         keys = runs[0]["base"]["per_step_us"].keys()
@@ -225,7 +250,7 @@ def main() -> None:
         result = {"duration_s": args.duration, "runs": runs, "speed_up_median": ratios,
                   "base_us_median": {k: float(np.median([x["base"]["per_step_us"][k] for x in runs])) for k in keys},
                   "this_us_median": {k: float(np.median([x["this"]["per_step_us"][k] for x in runs])) for k in keys},
-                  "surge_std": {"base": runs[0]["base"]["surge_std"], "this": runs[0]["this"]["surge_std"]}}
+                  "coupled": args.coupled}
         print(json.dumps({k: v for k, v in result.items() if k != "runs"}, indent=2))
     args.json.parent.mkdir(parents=True, exist_ok=True)
     args.json.write_text(json.dumps(result, indent=2))
