@@ -14,11 +14,15 @@
 
 from __future__ import annotations
 
+import logging
+
 import numpy as np
 from numba import njit
 
 from fmus.common.errors import ParameterError
 from fmus.mooring.core.kernels import axial
+
+logger = logging.getLogger(__name__)
 
 #: Largest motion of a coupled point in one step, as a fraction of the shortest chain attached to it.
 JUMP_FRACTION = 0.05
@@ -76,3 +80,26 @@ def line_extremes(ar, x, v, n_lines, strain_ratio, strain_elem, tension_ratio, t
                     if r > 1.0:
                         over = True
     return over
+
+
+def warn_overloads(system, elem_segment: np.ndarray, time: float, lines: np.ndarray, extremes: tuple) -> None:
+    """Warn for each file line index in ``lines`` entering an overload at ``time``.
+
+    ``extremes`` are the buffers of :func:`line_extremes` (strain_ratio, strain_elem, tension_ratio,
+    tension_elem, strain, force) for the state at ``time``; ``elem_segment`` maps elements to the
+    segment numbers of their line (``ChainArrays.elem_segment``).
+    """
+    s_ratio, s_elem, t_ratio, t_elem, strain, force = extremes
+    for li in lines:
+        line = system.lines[li]
+        lt = system.line_types[line.line_type]
+        if s_ratio[li] > 1.0:
+            ie = int(s_elem[li])
+            logger.warning("t = %.3f s: line %d segment %d: strain %.4g beyond the last point of its tension "
+                           "table (%.4g, line type %r): the law is extrapolated (overload)", time, line.number,
+                           int(elem_segment[ie]), strain[ie], lt.tension_law.strain_limit(), lt.name)
+        if t_ratio[li] > 1.0:
+            ie = int(t_elem[li])
+            logger.warning("t = %.3f s: line %d segment %d: tension %.4g N above the minimum breaking load "
+                           "%.4g N of line type %r (%.0f %% of MBL; overload)", time, line.number,
+                           int(elem_segment[ie]), force[ie], lt.mbl, lt.name, 100.0 * force[ie] / lt.mbl)

@@ -37,7 +37,7 @@ from fmus.mooring.core.integrator import (
 )
 from fmus.mooring.core.kernels import ENV_DRAG_R, ENV_SMOOTH, GAUSS_R, NODES_R, element_forces
 from fmus.mooring.core.kinematics_grid import empty_grid
-from fmus.mooring.core.limits import JUMP_FRACTION, FairleadJumpError, line_extremes
+from fmus.mooring.core.limits import JUMP_FRACTION, FairleadJumpError, line_extremes, warn_overloads
 from fmus.mooring.core.macro_step import advance_and_measure, scatter_end_forces
 from fmus.mooring.core.state import MooringOutputs, MooringState
 from fmus.mooring.core.system import MooringSystem, PointKind
@@ -527,21 +527,8 @@ class MooringModel:
         if not any_over and not np.count_nonzero(state.overload_active):
             return state
         over = (s_ratio > 1.0) | (t_ratio > 1.0)
-        ar = self.arrays
-        for li in np.flatnonzero(over & (state.overload_active == 0.0)):
-            line = self.system.lines[li]
-            lt = self.system.line_types[line.line_type]
-            if s_ratio[li] > 1.0:
-                ie = int(s_elem[li])
-                logger.warning("t = %.3f s: line %d segment %d: strain %.4g beyond the last point of its tension "
-                               "table (%.4g, line type %r): the law is extrapolated (overload)", state.time,
-                               line.number, int(ar.elem_segment[ie]), strain[ie], lt.tension_law.strain_limit(),
-                               lt.name)
-            if t_ratio[li] > 1.0:
-                ie = int(t_elem[li])
-                logger.warning("t = %.3f s: line %d segment %d: tension %.4g N above the minimum breaking load "
-                               "%.4g N of line type %r (%.0f %% of MBL; overload)", state.time, line.number,
-                               int(ar.elem_segment[ie]), force[ie], lt.mbl, lt.name, 100.0 * force[ie] / lt.mbl)
+        entering = np.flatnonzero(over & (state.overload_active == 0.0))
+        warn_overloads(self.system, self.arrays.elem_segment, state.time, entering, self._extreme_buffers)
         state.overload[over] = 1.0
         state.overload_active[:] = over.astype(float)
         return state
