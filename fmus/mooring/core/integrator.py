@@ -108,6 +108,16 @@ def _cluster_nodes(ar, q):
 
 
 @njit(cache=True)
+def _copy_rows(lo, hi, x, v, a, x_to, v_to, a_to):
+    """Rows lo..hi-1 of positions, velocities and accelerations into the ``*_to`` arrays."""
+    for i in range(lo, hi):
+        for j in range(3):
+            x_to[i, j] = x[i, j]
+            v_to[i, j] = v[i, j]
+            a_to[i, j] = a[i, j]
+
+
+@njit(cache=True)
 def _prescribe(ar, lo, hi, x, v, a, cp_x, cp_v, cp_a):
     node_kind = ar.node_kind
     node_cp = ar.node_cp
@@ -199,11 +209,7 @@ def _advance_cluster(ar, q, x, v, a, span, h_next, h_max, h_min, p0, v0, p1, v1,
         if h >= remaining * (1.0 - 1e-9) or remaining - h < 0.05 * h:
             h = remaining
         tau = t + h
-        for i in range(lo, hi):
-            for j in range(3):
-                xn[i, j] = x[i, j]
-                vn[i, j] = v[i, j]
-                an[i, j] = a[i, j]
+        _copy_rows(lo, hi, x, v, a, xn, vn, an)
         if ncp > 0:
             hermite(p0, v0, p1, v1, span, tau, cp_x, cp_v, cp_a)
         _prescribe(ar, lo, hi, x, v, a, cp_x, cp_v, cp_a)
@@ -223,11 +229,7 @@ def _advance_cluster(ar, q, x, v, a, span, h_next, h_max, h_min, p0, v0, p1, v1,
         counters[q, 0] += it[0]
         if status != STATUS_OK:
             counters[q, 3] += 1
-            for i in range(lo, hi):
-                for j in range(3):
-                    x[i, j] = xn[i, j]
-                    v[i, j] = vn[i, j]
-                    a[i, j] = an[i, j]
+            _copy_rows(lo, hi, xn, vn, an, x, v, a)  # back to the start of the sub-step
             if h <= h_min * (1.0 + 1e-9):
                 h_next[q] = h
                 return status, tau
@@ -236,11 +238,7 @@ def _advance_cluster(ar, q, x, v, a, span, h_next, h_max, h_min, p0, v0, p1, v1,
         err = _error(ar, q, lo, hi, x, a, xn, an, h, beta, atol, rtol, ttol)
         if err > 1.0 and h > h_min * (1.0 + 1e-9):
             counters[q, 2] += 1
-            for i in range(lo, hi):
-                for j in range(3):
-                    x[i, j] = xn[i, j]
-                    v[i, j] = vn[i, j]
-                    a[i, j] = an[i, j]
+            _copy_rows(lo, hi, xn, vn, an, x, v, a)  # back to the start of the sub-step
             h = max(h * max(0.2, 0.9 * err ** (-1.0 / 3.0)), h_min)
             continue
         counters[q, 1] += 1

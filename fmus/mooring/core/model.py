@@ -550,10 +550,7 @@ class MooringModel:
 
     def outputs(self, state: MooringState) -> MooringOutputs:
         """Fairlead forces, tensions, anchor tensions and overload flags at ``state`` (does not change it)."""
-        if self._ends is not None and self._ends[0] is state:  # measured by the step that made it
-            ends = self._ends[1].reshape(-1, 3)
-        else:
-            ends = self.chain_end_forces(state).reshape(-1, 3)
+        ends = self.chain_end_forces(state).reshape(-1, 3)
         table = self._chain_ends
         force = np.empty((self.n_coupled, 3))
         anchor = np.empty(self.n_coupled)
