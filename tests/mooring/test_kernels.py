@@ -6,12 +6,13 @@ from __future__ import annotations
 import numpy as np
 import pytest
 from mooring_systems import mixed_system
+from numba import njit
 from reference import chain_residual, dense, element_tl, free_mask, hermite
 
 from fmus.common.errors import ParameterError
 from fmus.mooring.core.integrator import hermite as hermite_kernel
 from fmus.mooring.core.kernels import assemble_chain, law_tension
-from fmus.mooring.core.linalg import solve_block_tridiagonal
+from fmus.mooring.core.linalg import inv3, solve_block_tridiagonal
 from fmus.mooring.core.model import MooringModel
 from fmus.mooring.core.tension import ConstantEA, PolynomialLaw, TableLaw
 
@@ -214,12 +215,75 @@ def test_block_tridiagonal_solver_matches_dense_solve():
     rhs = rng.normal(size=(m, 3))
     full = dense(d, u, lo, m)
     out = np.zeros((m, 3))
-    ok = solve_block_tridiagonal(d.copy(), u.copy(), lo.copy(), rhs.copy(), m, np.zeros((3, 3)), out)
+    ok = solve_block_tridiagonal(d.copy(), u.copy(), lo.copy(), rhs.copy(), m, out)
     assert ok
     np.testing.assert_allclose(out.ravel(), np.linalg.solve(full, rhs.ravel()), rtol=1e-11, atol=1e-12)
     singular = np.zeros((2, 3, 3))
-    assert not solve_block_tridiagonal(singular, u[:2].copy(), lo[:2].copy(), rhs[:2].copy(), 2,
-                                       np.zeros((3, 3)), out)
+    assert not solve_block_tridiagonal(singular, u[:2].copy(), lo[:2].copy(), rhs[:2].copy(), 2, out)
+
+
+@njit(cache=False)
+def _loop_block_solve(diag, upper, lower, rhs, m, out):
+    """The block Thomas algorithm written with 3x3 loops and a work array (the form before the
+    scalar one): the reference the scalar solver must equal bit for bit."""
+    work = np.zeros((3, 3))
+    for k in range(m):
+        if k > 0:
+            for i in range(3):
+                for j in range(3):
+                    s = 0.0
+                    for q in range(3):
+                        s += lower[k - 1, i, q] * diag[k - 1, q, j]
+                    work[i, j] = s
+            for i in range(3):
+                for j in range(3):
+                    lower[k - 1, i, j] = work[i, j]
+            for i in range(3):
+                for j in range(3):
+                    s = 0.0
+                    for q in range(3):
+                        s += work[i, q] * upper[k - 1, q, j]
+                    diag[k, i, j] -= s
+                s = 0.0
+                for q in range(3):
+                    s += work[i, q] * rhs[k - 1, q]
+                rhs[k, i] -= s
+        a = diag[k].copy()
+        if not inv3(a, diag[k]):
+            return False
+    for k in range(m - 1, -1, -1):
+        y = rhs[k].copy()
+        if k < m - 1:
+            for i in range(3):
+                s = 0.0
+                for q in range(3):
+                    s += upper[k, i, q] * out[k + 1, q]
+                y[i] -= s
+        for i in range(3):
+            out[k, i] = diag[k, i, 0] * y[0] + diag[k, i, 1] * y[1] + diag[k, i, 2] * y[2]
+    return True
+
+
+def test_block_solver_equals_the_loop_version_bit_for_bit():
+    """200 random systems with identity rows (prescribed nodes) and signed zeros: every output
+    array (pivot inverses, multipliers, right-hand side, solution) the same bits as the loop form."""
+    rng = np.random.default_rng(7)
+    m = 83
+    for _ in range(200):
+        d = rng.normal(size=(m, 3, 3)) + 50.0 * np.eye(3)
+        u = rng.normal(size=(m, 3, 3))
+        lo = rng.normal(size=(m, 3, 3))
+        r = rng.normal(size=(m, 3))
+        for k in rng.choice(m, 4, replace=False):
+            d[k] = np.eye(3)
+            u[k] = -0.0
+            lo[k - 1] = 0.0
+            r[k] = -0.0
+        a = [z.copy() for z in (d, u, lo, r)] + [np.zeros((m, 3))]
+        b = [z.copy() for z in (d, u, lo, r)] + [np.zeros((m, 3))]
+        assert solve_block_tridiagonal(*a[:4], m, a[4]) == _loop_block_solve(*b[:4], m, b[4])
+        for x, y in zip(a, b, strict=True):
+            assert np.array_equal(x.view(np.int64), y.view(np.int64))
 
 
 def test_hermite_matches_cubic_fit():

@@ -12,6 +12,20 @@ from numba import njit
 
 
 @njit(cache=True, inline="always")
+def add_block(blocks, k, q00, q01, q02, q10, q11, q12, q20, q21, q22, f):
+    """blocks[k] += f q for a 3x3 block q (one block of :func:`add_blocks`)."""
+    blocks[k, 0, 0] += f * q00
+    blocks[k, 0, 1] += f * q01
+    blocks[k, 0, 2] += f * q02
+    blocks[k, 1, 0] += f * q10
+    blocks[k, 1, 1] += f * q11
+    blocks[k, 1, 2] += f * q12
+    blocks[k, 2, 0] += f * q20
+    blocks[k, 2, 1] += f * q21
+    blocks[k, 2, 2] += f * q22
+
+
+@njit(cache=True, inline="always")
 def add_blocks(diag, upper, lower, k, q00, q01, q02, q10, q11, q12, q20, q21, q22, fd0, fd1, fu, fl):
     """diag[k] += fd0 q, diag[k + 1] += fd1 q, upper[k] += fu q, lower[k] += fl q for a 3x3 block q."""
     diag[k, 0, 0] += fd0 * q00

@@ -46,7 +46,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from fmus.mooring.core.blocks import add_blocks, drag_position_tangent
+from fmus.mooring.core.blocks import add_block, add_blocks, drag_position_tangent
 from fmus.mooring.core.free_surface import wetted_fraction
 from fmus.mooring.core.seabed import contact
 from fmus.mooring.core.tension import LAW_CONSTANT, LAW_TABLE
@@ -403,12 +403,16 @@ def _elements(c, ar, x, v, a, cur_d, cur_s, fu, fa, zeta, c_mass, c_damp, inerti
             f0 = kn * pmag * p0 + kt * aun * un * n0
             f1 = kn * pmag * p1 + kt * aun * un * n1
             f2 = kn * pmag * p2 + kt * aun * un * n2
-            res[k, 0] -= h1 * w * f0
-            res[k + 1, 0] -= h2 * w * f0
-            res[k, 1] -= h1 * w * f1
-            res[k + 1, 1] -= h2 * w * f1
-            res[k, 2] -= h1 * w * f2
-            res[k + 1, 2] -= h2 * w * f2
+            # drag at the nodes (MoorDyn's lumped drag) has one of h1, h2 zero: that node's terms
+            # are zeros and are skipped (adding them changed nothing but the sign of a zero)
+            if h1 != 0.0:
+                res[k, 0] -= h1 * w * f0
+                res[k, 1] -= h1 * w * f1
+                res[k, 2] -= h1 * w * f2
+            if h2 != 0.0:
+                res[k + 1, 0] -= h2 * w * f0
+                res[k + 1, 1] -= h2 * w * f1
+                res[k + 1, 2] -= h2 * w * f2
             if not tangent:
                 continue
             # df/du = kn Dp P + 2 kt |un| n n^T with Dp = |up| I + up up^T / |up|
@@ -430,7 +434,13 @@ def _elements(c, ar, x, v, a, cur_d, cur_s, fu, fa, zeta, c_mass, c_damp, inerti
                 s11 = c_damp * w * h1 * h1
                 s22 = c_damp * w * h2 * h2
                 s12 = c_damp * w * h1 * h2
-                add_blocks(diag, upper, lower, k, d00, d01, d02, d01, d11, d12, d02, d12, d22, s11, s22, s12, s12)
+                if h2 == 0.0:
+                    add_block(diag, k, d00, d01, d02, d01, d11, d12, d02, d12, d22, s11)
+                elif h1 == 0.0:
+                    add_block(diag, k + 1, d00, d01, d02, d01, d11, d12, d02, d12, d22, s22)
+                else:
+                    add_blocks(diag, upper, lower, k, d00, d01, d02, d01, d11, d12, d02, d12, d22, s11, s22, s12,
+                               s12)
             if c_mass != 0.0:
                 # dynamics: the position dependence of the drag is negligible next to M / (beta h^2)
                 continue

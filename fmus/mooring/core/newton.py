@@ -146,7 +146,7 @@ def solve_cluster(ar, q, res, diag, upper, lower, dx, ys, ye, work, col, tmp):
                 for j in range(3):
                     res[k, j] = -res[k, j]
             if not solve_block_tridiagonal(diag[i0 : i0 + m], upper[i0 : i0 + m], lower[i0 : i0 + m],
-                                           res[i0 : i0 + m], m, work, dx[i0 : i0 + m]):
+                                           res[i0 : i0 + m], m, dx[i0 : i0 + m]):
                 return False
         return True
     big = np.zeros((3 * nj, 3 * nj))
