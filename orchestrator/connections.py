@@ -4,8 +4,8 @@ A :class:`Connection` says which output of which FMU instance feeds which input 
 :func:`connections_of` derives them from the built FMUs by the one name rule the OSP/SSP writer
 uses (:func:`fmus.common.fmi.system_files.system_connections`: each input is fed by the output of
 the same name), so any system of the registry (``fmus/registry.py``) connects itself; the master
-groups them per (source, target) pair and moves each group with one fmi2GetReal and one
-fmi2SetReal.
+groups them per (source, target) pair, reads each source's outputs with one fmi2GetReal after its
+step and sets each target's inputs with one fmi2SetReal before its step (``orchestrator.master``).
 """
 
 from __future__ import annotations

@@ -140,7 +140,7 @@ class Recorder:
         self.sync = sync
         self._offsets = [offsets[n] for n in self.names] if rows_total else []
         self._time_offset = offsets.get(TIME, 0)
-        self._buffer = np.empty((len(self.names) + 1, self.flush_rows))
+        self._buffer = np.empty((self.flush_rows, len(self.names) + 1))  # a row per step: time, channels
         self._fill = 0
         self._fd = os.open(self.path, os.O_WRONLY)
 
@@ -176,12 +176,22 @@ class Recorder:
         write_atomic(path, [image], sync=sync)
         return cls(path, list(channels), offsets, rows_total, rows_kept, flush_rows, sync)
 
-    def append(self, t: float, values: np.ndarray) -> bool:
-        """Add one row: time [s] and the channel values in ``names`` order; True if it was flushed."""
+    def append(self, t: float, values) -> bool:
+        """Add one row: time [s] and the channel values in ``names`` order (an array, or a tuple or
+        list of arrays that follow one another); True if it was flushed."""
         if self.rows + self._fill >= self.rows_total:
             raise RecordingError(f"{self.path}: all {self.rows_total} rows are recorded")
-        self._buffer[0, self._fill] = t
-        self._buffer[1:, self._fill] = values
+        row = self._buffer[self._fill]
+        row[0] = t
+        if isinstance(values, (tuple, list)):
+            start = 1
+            for part in values:
+                row[start:start + len(part)] = part
+                start += len(part)
+            if start != row.size:
+                raise ValueError(f"{start - 1} values for {row.size - 1} channels")
+        else:
+            row[1:] = values
         self._fill += 1
         if self._fill == self.flush_rows:
             self.flush()
@@ -200,10 +210,10 @@ class Recorder:
             return
         start = 8 * self.rows
         for j, offset in enumerate(self._offsets, start=1):
-            write_all(self._fd, self._buffer[j, : self._fill].astype("<f8").tobytes(), offset + start)
+            write_all(self._fd, self._buffer[: self._fill, j].astype("<f8").tobytes(), offset + start)
         if self.sync:
             os.fdatasync(self._fd)
-        write_all(self._fd, self._buffer[0, : self._fill].astype("<f8").tobytes(), self._time_offset + start)
+        write_all(self._fd, self._buffer[: self._fill, 0].astype("<f8").tobytes(), self._time_offset + start)
         self.rows += self._fill
         self._fill = 0
 

@@ -23,6 +23,7 @@ import numpy as np
 from fmus.common.current import DDMS_CURRENT_DEPTHS, DDMS_CURRENT_SPEEDS, PROFILE_NODES
 from fmus.common.errors import InputFileError, ParameterError
 from fmus.common.fmi.adapter import DdmsSlave
+from fmus.common.fmi.slave_io import span
 from fmus.common.fmi.variables import Variable, indexed, vector
 from fmus.hull.core.config import DEFAULT_HULL_FILE, load_hull_config
 from fmus.hull.core.kinematics import point_kinematics
@@ -119,13 +120,6 @@ def build_resources(config: Path) -> tuple[dict[str, Path], dict]:
     return extra, {"hull_file": f"hull/{config.name}", "fairleads": int(hull.fairleads.shape[0])}
 
 
-def span(indices: np.ndarray) -> slice | np.ndarray:
-    """Consecutive value references as a slice (a view of the variable array, no gather), else as they are."""
-    if indices.size and np.array_equal(indices, np.arange(indices[0], indices[0] + indices.size)):
-        return slice(int(indices[0]), int(indices[0]) + int(indices.size))
-    return indices
-
-
 class DdmsHull(DdmsSlave):
     """DDMS hull: 6-DOF Cummins equation with radiation memory, wave filters, drag and fairlead loads."""
 
@@ -188,7 +182,7 @@ class DdmsHull(DdmsSlave):
         self._write(offsets, np.zeros(6), pos, vel)
 
     def do_step(self, current_time, step_size):
-        with self.guard(f"hull step at t = {current_time:.3f} s"):
+        with self.guard("hull step at t = %.3f s", current_time):
             io = self.io
             heading = self.parts[0].wave_direction
             if io["wave_heading"] != heading:

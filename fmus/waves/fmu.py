@@ -12,6 +12,7 @@ import numpy as np
 from fmus.common.current import DDMS_CURRENT_DEPTHS, DDMS_CURRENT_SPEEDS, PROFILE_NODES, CurrentProfile
 from fmus.common.errors import ParameterError
 from fmus.common.fmi.adapter import DdmsSlave
+from fmus.common.fmi.slave_io import span
 from fmus.common.fmi.variables import Variable, indexed
 from fmus.waves.core.model import WaveModel, WaveParameters
 
@@ -63,8 +64,11 @@ class DdmsWaves(DdmsSlave):
 
     def __init__(self, **kwargs):
         super().__init__(**kwargs)
-        self._depths = self.io.indices(f"current_depth_{k}" for k in range(1, PROFILE_NODES + 1))
-        self._speeds = self.io.indices(f"current_speed_{k}" for k in range(1, PROFILE_NODES + 1))
+        io = self.io
+        self._depths = span(io.indices(f"current_depth_{k}" for k in range(1, PROFILE_NODES + 1)))
+        self._speeds = span(io.indices(f"current_speed_{k}" for k in range(1, PROFILE_NODES + 1)))
+        self._eta, self._eta_preview = io.by_name["eta"], io.by_name["eta_preview"]
+        self._heading_in, self._heading_out = io.by_name["heading"], io.by_name["wave_heading"]
         self.model = None
         self.record = None
 
@@ -91,15 +95,16 @@ class DdmsWaves(DdmsSlave):
         return self.record is not None
 
     def do_step(self, current_time, step_size):
-        with self.guard(f"waves step at t = {current_time:.3f} s"):
+        with self.guard("waves step at t = %.3f s", current_time):
             self._write_outputs(current_time + step_size)
         return True
 
     # -- marshalling ---------------------------------------------------------------------------
     def _write_outputs(self, t):
         out = self.model.outputs(t, self.record)
-        self.io["eta"] = out.eta
-        self.io["eta_preview"] = out.eta_preview
-        self.io["wave_heading"] = self.io["heading"]
-        self.io.real[self._depths] = out.current_depths
-        self.io.real[self._speeds] = out.current_speeds
+        real = self.io.real  # (every name here is a Real)
+        real[self._eta] = out.eta
+        real[self._eta_preview] = out.eta_preview
+        real[self._heading_out] = real[self._heading_in]
+        real[self._depths] = out.current_depths
+        real[self._speeds] = out.current_speeds

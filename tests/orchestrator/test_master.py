@@ -131,3 +131,141 @@ def test_each_fmu_error_reaches_its_own_slave(build_fmu, tmp_path):
     finally:
         waves.close()
         mooring.close()
+
+
+class _FakePort:
+    """A RealPort on a :class:`_FakeSlave` (values moved as the real one moves them)."""
+
+    def __init__(self, slave, vrs):
+        self.slave, self.vrs = slave, np.array(vrs, dtype=np.uint32)
+        self.values = np.zeros(self.vrs.size)
+        self.size = self.vrs.size
+
+    def read(self):
+        self.values[:] = self.slave.get(self.vrs)
+        return self.values
+
+    def write(self, values=None):
+        self.slave.set(self.vrs, self.values if values is None else values)
+
+    def write_from(self, pointer):
+        self.slave.set(self.vrs, np.ctypeslib.as_array(pointer, (self.size,)).copy())
+
+
+class _FakeSlave:
+    """An FMU stand-in: outputs sin(x_k) of a state x that each step moves by its inputs (no direct
+    feedthrough: its outputs change only in its steps); logs the inputs each step sees."""
+
+    def __init__(self, name, inputs, outputs, log):
+        self.name, self.log, self.reads, self.sets = name, log, 0, 0
+        self.names = list(inputs) + list(outputs)
+        self.value = np.zeros(len(self.names))
+        self.n_in = len(inputs)
+        self.x = np.arange(len(outputs), dtype=float) + len(name)
+
+    def vrs(self, names):
+        return np.array([self.names.index(n) for n in names], dtype=np.uint32)
+
+    def port(self, vrs):
+        return _FakePort(self, vrs)
+
+    def get(self, vrs):
+        self.reads += 1
+        return self.value[np.asarray(vrs, dtype=np.intp)].copy()
+
+    def set(self, vrs, values):
+        self.sets += 1
+        self.value[np.asarray(vrs, dtype=np.intp)] = values
+
+    def _outputs(self):
+        self.value[self.n_in:] = np.sin(self.x)
+
+    def setup(self, start, stop):
+        self._outputs()
+
+    def enter_initialization(self):
+        pass
+
+    def exit_initialization(self):
+        self._outputs()
+
+    def do_step(self, t, dt):
+        self.log.append((self.name, t, self.value[:self.n_in].copy()))
+        self.x = self.x + dt * (1.0 + self.value[:self.n_in].sum()) * (1.0 + 0.1 * np.arange(self.x.size))
+        self._outputs()
+
+
+def _fake_system(log):
+    return {"waves": _FakeSlave("waves", [], ["eta", "u"], log),
+            "hull": _FakeSlave("hull", ["eta", "fx", "fz"], ["px", "pz", "surge"], log),
+            "mooring": _FakeSlave("mooring", ["eta", "px", "pz"], ["fx", "fz", "tension"], log)}
+
+
+def _reference_steps(slaves, transfers, order, steps, dt):
+    """The master as it was: every transfer reads its source when its target is about to step."""
+    previous = {}
+    for k in range(steps):
+        stepped = set()
+        for name in order:
+            for tr in transfers:
+                if tr.target != name:
+                    continue
+                values = slaves[tr.source].get(tr.out_vrs)
+                sent = values
+                if tr.source not in stepped:
+                    if previous.get(tr.source + tr.target) is not None:
+                        sent = 1.5 * values - 0.5 * previous[tr.source + tr.target]
+                    previous[tr.source + tr.target] = values
+                slaves[tr.target].set(tr.in_vrs, sent)
+            slaves[name].do_step(k * dt, dt)
+            stepped.add(name)
+
+
+def test_outputs_read_once_per_step_move_the_same_values():
+    """Each FMU's outputs are read once after its step and its inputs set with one call before it,
+    and every step sees the same input bits as when each transfer read its source and set its
+    target's inputs just before the target stepped (the master before)."""
+    from orchestrator.master import Master
+
+    connections = [Connection("waves", "eta", "hull", "eta"), Connection("waves", "eta", "mooring", "eta"),
+                   Connection("hull", "px", "mooring", "px"), Connection("hull", "pz", "mooring", "pz"),
+                   Connection("mooring", "fx", "hull", "fx"), Connection("mooring", "fz", "hull", "fz")]
+    order = ["waves", "hull", "mooring"]
+    new_log, old_log = [], []
+    new, old = _fake_system(new_log), _fake_system(old_log)
+    master = Master(new, connections, order, 0.2, recorded={"hull": ["surge"], "mooring": ["tension"]})
+    reference = Master(old, connections, order, 0.2)  # its initialisation and transfer tables only
+    master.initialise(0.0, 10.0, order)
+    reference.initialise(0.0, 10.0, order)
+    reads = {name: s.reads for name, s in new.items()}
+    sets = {name: s.sets for name, s in new.items()}
+    for _ in range(20):
+        master.step()
+        assert master.recorded("hull")[0] == new["hull"].value[new["hull"].names.index("surge")]
+    _reference_steps(old, reference.transfers, order, 20, 0.2)
+    assert {name: s.reads - reads[name] for name, s in new.items()} == {"waves": 20, "hull": 20, "mooring": 20}
+    assert {name: s.sets - sets[name] for name, s in new.items()} == {"waves": 0, "hull": 20, "mooring": 20}
+    assert len(new_log) == len(old_log) == 60
+    for (n1, t1, x1), (n2, t2, x2) in zip(new_log, old_log, strict=True):
+        assert (n1, t1) == (n2, t2) and np.array_equal(x1, x2)
+
+
+def test_a_failed_get_or_set_is_an_fmu_error_with_its_message(build_fmu):
+    """fmi2GetReal / fmi2SetReal called straight through the C functions: a status worse than
+    fmi2Warning is an FMUError carrying the FMU's own message."""
+    from orchestrator.slave import FMUError, Slave
+
+    waves = Slave(build_fmu("waves"), "waves")
+    try:
+        waves.setup(0.0, 10.0)
+        waves.enter_initialization()
+        waves.exit_initialization()
+        eta = waves.port(waves.vrs(["eta"]))
+        with pytest.raises(ValueError, match="2 values for 1 value references"):
+            eta.write(np.array([1.0, 2.0]))  # refused before any call
+        with pytest.raises(FMUError, match=r"waves: fmi2SetReal returned ERROR: .*eta.*output"):
+            eta.write(np.array([1.0]))
+        with pytest.raises(FMUError, match=r"waves: fmi2GetReal returned ERROR: .*valueReference"):
+            waves.port(np.array([100000])).read()  # (getters are allowed in the error state)
+    finally:
+        waves.close()

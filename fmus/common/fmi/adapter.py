@@ -118,6 +118,10 @@ class DdmsSlave(Fmi2Slave):
     def check_restart(self, restart: dict[str, Any]) -> None:
         """Adapter-specific checks of restored restart data (raise StateFormatError)."""
 
+    def release(self) -> None:
+        """Free what the instance holds beyond memory (threads) at fmi2FreeInstance / fmi2Reset;
+        must not raise. The default holds nothing."""
+
     def after_restore(self) -> None:
         """Bring caches in line with restored restart data."""
 
@@ -133,9 +137,10 @@ class DdmsSlave(Fmi2Slave):
     def exit_initialization_mode(self) -> None:
         self.io.exit_initialization()
 
-    def guard(self, what: str):
-        """``with self.guard("what"):`` reports the block's errors naming ``what``."""
-        return guard(what)
+    def guard(self, what: str, *args: object) -> guard:
+        """``with self.guard("what"):`` reports the block's errors naming ``what`` (a %-format with
+        ``args``, formatted only on failure: ``self.guard("step at t = %.3f s", t)``)."""
+        return guard(what, *args)
 
     def get_real(self, vrs):
         return self.io.get_real(vrs)

@@ -39,6 +39,7 @@ from typing import Any
 
 import numpy as np
 
+from fmus.common.fmi import log_routing
 from fmus.common.fmi.guard import DeclinedStepError, FmuCallError
 from fmus.common.fmi.log_routing import records_of_this_call
 from fmus.common.fmi.protocol import ALLOWED, FmiState, ProtocolError, check_allowed, check_experiment, check_step
@@ -145,8 +146,12 @@ class Dispatcher:
                     snap = self._snapshot()
                     self._pending = snap
                 if atomic or self.state not in _QUIET_STATES:
-                    with records_of_this_call(records, self.logging_on):
+                    verbose = self.logging_on  # (the body may change it: fmi2SetDebugLogging)
+                    log_routing.begin(records, verbose)
+                    try:
                         status, payload = body(*args)
+                    finally:
+                        log_routing.end(verbose)
                 else:
                     status, payload = body(*args)
                 flags = 0
@@ -200,6 +205,9 @@ class Dispatcher:
 
     def _collect(self, records: list[logging.LogRecord], logs: list) -> None:
         """The cores' log records and the adapter's own messages, after the call's own ones."""
+        queue = getattr(self.slave, "log_queue", None)
+        if not records and not queue:
+            return  # nothing was logged (almost every call)
         extra = []
         for record in records:
             status = next(s for level, s in _LEVELS if record.levelno >= level)
@@ -208,7 +216,6 @@ class Dispatcher:
             except Exception:  # noqa: BLE001 -- a malformed record must not fail the call
                 text = str(record.msg)
             extra.append((status, _CATEGORY[status], f"[{record.name}] {text}"))
-        queue = getattr(self.slave, "log_queue", None)
         if queue:
             for message in queue:
                 status = int(message.status)
@@ -253,13 +260,15 @@ class Dispatcher:
     def free(self) -> tuple:
         """fmi2FreeInstance: drop the adapter and every FMU state of the instance."""
         self._freed = True
-        self.slave = None
+        slave, self.slave = self.slave, None
+        _release(slave)
         self.states.clear()
         return OK, None, _NO_LOGS, 0
 
     def reset(self) -> tuple:
         def body():
             self._begin()
+            _release(self.slave)
             self.slave = self._new_slave()
             return OK, None
         return self._run("fmi2Reset", body)
@@ -535,6 +544,17 @@ class Dispatcher:
             raise ProtocolError(f"{function}: unknown FMU state (not from this instance, or already freed)")
         return saved
 
+
+
+def _release(slave: Any) -> None:
+    """``slave.release()`` (its threads) if it has one; nothing escapes (fmi2FreeInstance cannot fail)."""
+    release = getattr(slave, "release", None)
+    if release is None:
+        return
+    try:
+        release()
+    except Exception:  # noqa: BLE001 - the instance is going away; its threads are daemons anyway
+        pass
 
 
 def _interrupted(exc: BaseException) -> bool:

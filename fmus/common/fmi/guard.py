@@ -11,9 +11,7 @@ them).
 
 from __future__ import annotations
 
-import contextlib
 import logging
-from collections.abc import Iterator
 
 from fmus.common.errors import ConvergenceError, InputFileError, ParameterError
 
@@ -30,21 +28,33 @@ class DeclinedStepError(RuntimeError):
     """A step the model declines without an error (fmi2Discard); the message is logged as a warning."""
 
 
-@contextlib.contextmanager
-def guard(what: str) -> Iterator[None]:
+class guard:  # noqa: N801 -- used as a function: ``with guard("what"):``
     """Report an exception of the block as :class:`FmuCallError` naming ``what``.
+
+    ``what`` may be a %-format with ``args`` (``guard("hull step at t = %.3f s", t)``), formatted
+    only when the block fails: the guard runs around every step, a failure is rare. (A class, not a
+    generator context manager: cheaper on the hot path.)
 
     Raises
     ------
     FmuCallError
         For any ``Exception`` raised in the block (user errors verbatim, others as internal errors).
     """
-    try:
-        yield
-    except (FmuCallError, DeclinedStepError):
-        raise
-    except USER_ERRORS as exc:
-        raise FmuCallError(f"{what}: {exc}") from exc
-    except Exception as exc:
-        logger.debug("internal error during %s", what, exc_info=True)
+
+    __slots__ = ("what", "args")
+
+    def __init__(self, what: str, *args: object) -> None:
+        self.what = what
+        self.args = args
+
+    def __enter__(self) -> None:
+        return None
+
+    def __exit__(self, kind, exc, traceback) -> bool:
+        if exc is None or not isinstance(exc, Exception) or isinstance(exc, (FmuCallError, DeclinedStepError)):
+            return False  # success, KeyboardInterrupt and the like, or already in the FMU's words
+        what = self.what % self.args if self.args else self.what
+        if isinstance(exc, USER_ERRORS):
+            raise FmuCallError(f"{what}: {exc}") from exc
+        logger.debug("internal error during %s", what, exc_info=exc)
         raise FmuCallError(f"{what}: internal error {type(exc).__name__}: {exc}") from exc

@@ -32,17 +32,14 @@ _ROUTER_LOCK = threading.Lock()
 _active = {"calls": 0, "verbose": 0, "installed": False, "propagate": True, "level": logging.NOTSET}
 
 
-@contextlib.contextmanager
-def records_of_this_call(records: list, verbose: bool) -> Iterator[None]:
-    """Collect the ``fmus`` log records emitted by this thread into ``records``; while a call runs
-    they reach the host through the FMI logger only, not also through the host's own logging.
+_PACKAGE = logging.getLogger("fmus")
 
-    The router handler stays on the ``fmus`` logger once installed (it ignores records emitted
-    outside an FMU call). INFO records are only created (the logger's level lowered to INFO) for
-    a ``verbose`` instance (logging on): without it only warnings and errors are forwarded, and
-    changing a logger's level is not cheap (it clears every logger's cache).
-    """
-    package = logging.getLogger("fmus")
+
+def begin(records: list, verbose: bool) -> None:
+    """Collect the ``fmus`` log records emitted by this thread into ``records`` until :func:`end`
+    (what :func:`records_of_this_call` does, as two calls: the FMU runtime's hot path pairs them
+    in a ``try`` / ``finally``, cheaper than a generator-based context manager)."""
+    package = _PACKAGE
     with _ROUTER_LOCK:
         if not _active["installed"]:
             package.addHandler(_ROUTER)
@@ -58,15 +55,34 @@ def records_of_this_call(records: list, verbose: bool) -> Iterator[None]:
                     package.setLevel(logging.INFO)
             _active["verbose"] += 1
     _ROUTER.local.sink = records
+
+
+def end(verbose: bool) -> None:
+    """Stop the collection :func:`begin` started (``verbose`` as given to it)."""
+    _ROUTER.local.sink = None
+    package = _PACKAGE
+    with _ROUTER_LOCK:
+        _active["calls"] -= 1
+        if _active["calls"] == 0:
+            package.propagate = _active["propagate"]
+        if verbose:
+            _active["verbose"] -= 1
+            if _active["verbose"] == 0 and package.level != _active["level"]:
+                package.setLevel(_active["level"])
+
+
+@contextlib.contextmanager
+def records_of_this_call(records: list, verbose: bool) -> Iterator[None]:
+    """Collect the ``fmus`` log records emitted by this thread into ``records``; while a call runs
+    they reach the host through the FMI logger only, not also through the host's own logging.
+
+    The router handler stays on the ``fmus`` logger once installed (it ignores records emitted
+    outside an FMU call). INFO records are only created (the logger's level lowered to INFO) for
+    a ``verbose`` instance (logging on): without it only warnings and errors are forwarded, and
+    changing a logger's level is not cheap (it clears every logger's cache).
+    """
+    begin(records, verbose)
     try:
         yield
     finally:
-        _ROUTER.local.sink = None
-        with _ROUTER_LOCK:
-            _active["calls"] -= 1
-            if _active["calls"] == 0:
-                package.propagate = _active["propagate"]
-            if verbose:
-                _active["verbose"] -= 1
-                if _active["verbose"] == 0 and package.level != _active["level"]:
-                    package.setLevel(_active["level"])
+        end(verbose)

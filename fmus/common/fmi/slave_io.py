@@ -66,7 +66,9 @@ class SlaveIO:
         self.by_name = {v.name: vr for vr, v in enumerate(self.table)}
         n = len(self.table)
         self.real = np.zeros(n)
-        self.other: list[Any] = [None] * n
+        #: The values of the non-Real variables (None at a Real's place): a tuple, replaced (never
+        #: changed in place) when a value changes, so :meth:`snapshot` keeps it without a copy.
+        self.other: tuple[Any, ...] = (None,) * n
         self.is_real = np.array([v.type is float for v in self.table], dtype=bool)
         self.is_output = np.array([v.causality == "output" for v in self.table], dtype=bool)
         self.is_settable_real = self.is_real & ~self.is_output
@@ -79,11 +81,14 @@ class SlaveIO:
         self.in_initialization = False
         self.initial_outputs: Callable[[], None] | None = None
         self._stale = True
+        other = list(self.other)
         for vr, v in enumerate(self.table):
             if v.type is float:
                 self.real[vr] = 0.0 if v.start is None else float(v.start)
             else:
-                self.other[vr] = v.start if v.start is not None else v.type()
+                other[vr] = v.start if v.start is not None else v.type()
+        self.other = tuple(other)
+        for vr, v in enumerate(self.table):
             self._register(vr, v)
 
     # -- registration (pythonfmu's model description) -------------------------------------------
@@ -184,8 +189,10 @@ class SlaveIO:
         values = list(values)
         if kind is int and any(not _INT32[0] <= int(x) <= _INT32[1] for x in values):
             raise ParameterError(self.table[int(idx[0])].name, values, "a 32-bit integer")
+        other = list(self.other)
         for vr, value in zip(idx, values, strict=True):
-            self.other[int(vr)] = kind(value)
+            other[int(vr)] = kind(value)
+        self.other = tuple(other)
         self._stale = True
 
     def _check_settable(self, idx: np.ndarray) -> None:
@@ -232,7 +239,9 @@ class SlaveIO:
         if self.is_real[vr]:
             self.real[vr] = value
         else:
-            self.other[vr] = self.table[vr].type(value)
+            other = list(self.other)
+            other[vr] = self.table[vr].type(value)
+            self.other = tuple(other)
 
     def parameters(self) -> tuple:
         """The parameter values (what defines the model), comparable between instances and states."""
@@ -241,12 +250,11 @@ class SlaveIO:
     # -- undo and FMU state ------------------------------------------------------------------------
     def snapshot(self) -> tuple:
         """Everything :meth:`restore` needs to undo the changes of a call."""
-        return self.real.copy(), list(self.other), self.initialized, self.in_initialization, self._stale
+        return self.real.copy(), self.other, self.initialized, self.in_initialization, self._stale
 
     def restore(self, snapshot: tuple) -> None:
-        real, other, self.initialized, self.in_initialization, self._stale = snapshot
+        real, self.other, self.initialized, self.in_initialization, self._stale = snapshot
         self.real[:] = real
-        self.other[:] = other
 
     def flatten(self) -> dict[str, np.ndarray]:
         """The variables as named arrays (``io.*``) for the FMU state."""
@@ -295,9 +303,16 @@ class SlaveIO:
     def apply(self, values: IoValues) -> None:
         """Make ``values`` (from :meth:`unflatten`) the current variables."""
         self.real[:] = values.real
-        self.other[:] = values.other
+        self.other = tuple(values.other)
         self.initialized, self.in_initialization, self._stale = (values.initialized, values.in_initialization,
                                                                  values.stale)
+
+
+def span(indices: np.ndarray) -> slice | np.ndarray:
+    """Consecutive value references as a slice (a view of the variable array, no gather), else as they are."""
+    if indices.size and np.array_equal(indices, np.arange(indices[0], indices[0] + indices.size)):
+        return slice(int(indices[0]), int(indices[0]) + int(indices.size))
+    return indices
 
 
 def _fmi_name(kind: type) -> str:
