@@ -10,8 +10,8 @@ its Case 1 wave record as ``eta_preview``, and (2) the coupled direct-core loop 
 benchmarks/coupled_speed.py, and saves the final mooring node arrays, the fairlead tension
 histories and the coupled surge history. ``--compare`` prints the largest absolute and relative
 difference per array and says whether all are bit-identical. Run the baseline from a checkout of
-the base revision (``PYTHONPATH=<checkout>``) and this tree, or this tree with
-``NUMBA_NUM_THREADS=1`` and ``2``.
+the base revision (``PYTHONPATH=<checkout>``) and this tree, or this tree with ``--threads 1``
+and ``--threads 2`` (the mooring lines on two threads, in both loops).
 """
 
 from __future__ import annotations
@@ -27,7 +27,7 @@ HERE = Path(__file__).resolve().parent
 DT = 0.2
 
 
-def run(duration: float) -> dict[str, np.ndarray]:
+def run(duration: float, threads: int = 1) -> dict[str, np.ndarray]:
     sys.path.insert(0, str(HERE))
     from coupled_speed import run_cores
     from mooring_vs_moordyn import DDMS, Motion
@@ -38,7 +38,7 @@ def run(duration: float) -> dict[str, np.ndarray]:
     from fmus.mooring.fmu import DEFAULT_BAND
 
     system = read_moordyn(DDMS)
-    model = MooringModel(system, dt_max=DT)
+    model = MooringModel(system, dt_max=DT, **({"threads": threads} if threads != 1 else {}))
     model.use_wave_kinematics(WaveKinematicsParameters(heading=0.0, preview_time=60.0, band=DEFAULT_BAND,
                                                        inputs_at_step_end=True,
                                                        ramp_time=system.environment.wave_ramp_time))
@@ -56,7 +56,9 @@ def run(duration: float) -> dict[str, np.ndarray]:
         p1, v1 = base + disp[k + 1], np.broadcast_to(vel[k + 1], base.shape)
         state = model.step(t[k], DT, p0, v0, p1, v1, None, state, eta_preview=float(eta_d[k + 1, 2] / 0.3))
         tension[k] = model.outputs(state).tension
-    _, surge = run_cores(duration)
+    _, surge = run_cores(duration, **({"threads": threads} if threads != 1 else {}))
+    if hasattr(model, "close"):
+        model.close()
     return {"mooring_positions": state.positions, "mooring_velocities": state.velocities,
             "mooring_accelerations": state.accelerations, "mooring_tension": tension, "coupled_surge": surge}
 
@@ -80,11 +82,12 @@ def main() -> None:
     parser.add_argument("--out", type=Path)
     parser.add_argument("--duration", type=float, default=120.0)
     parser.add_argument("--compare", nargs=2, type=Path)
+    parser.add_argument("--threads", type=int, default=1, help="the mooring lines on N threads (this checkout)")
     args = parser.parse_args()
     logging.basicConfig(level=logging.WARNING)
     if args.compare:
         sys.exit(0 if compare(*args.compare) else 1)
-    np.savez(args.out, **run(args.duration))
+    np.savez(args.out, **run(args.duration, args.threads))
 
 
 if __name__ == "__main__":

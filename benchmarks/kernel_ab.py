@@ -15,7 +15,8 @@ shared). Measured per version:
 - ``design``: building the wave-kinematics filters (``WaveKinematics``: done at the first step);
 - ``step``: ``MooringModel.step`` + ``outputs`` per 0.2-s step over ``--steps`` steps (the base
   and this checkout each in a fresh subprocess, alternately: two models in one process slow
-  each other down).
+  each other down); CPU time, and with ``--threads N`` (this checkout's lines on N threads, the
+  base's as it runs them) wall time as well (CPU time then counts every thread).
 
 Every output (assembled blocks, FIR fields, filter taps, tensions) is compared bit for bit.
 Prints a Markdown table of the best times and their ratios (base / this).
@@ -129,31 +130,36 @@ sys.path[:0] = [{paths}]
 from kernel_ab import model_of, DT
 from mooring_vs_moordyn import Motion
 model, base, state, _ = model_of({pkg!r})
+if {threads} != 1:
+    model.set_threads({threads})
 n = {steps}
 t = np.arange(n + 1) * DT
 disp, vel = Motion()(t)
 eta, _ = Motion()(t + 60.0)
 tension = np.empty((n, model.n_coupled))
-cpu = 0.0
+cpu = wall = 0.0
 for k in range(n):
     p0, v0 = base + disp[k], np.broadcast_to(vel[k], base.shape)
     p1, v1 = base + disp[k + 1], np.broadcast_to(vel[k + 1], base.shape)
-    c0 = time.process_time()
+    c0, w0 = time.process_time(), time.perf_counter()
     state = model.step(t[k], DT, p0, v0, p1, v1, None, state, eta_preview=float(eta[k + 1, 2] / 0.3))
     tension[k] = model.outputs(state).tension
     if k >= 50:
         cpu += time.process_time() - c0
+        wall += time.perf_counter() - w0
 np.save({out!r}, tension)
-print(json.dumps(cpu / (n - 50) * 1e6))
+print(json.dumps([cpu / (n - 50) * 1e6, wall / (n - 50) * 1e6]))
 """
 
 
-def step_time(pkg: str, paths: list[str], steps: int, out: Path) -> float:
-    """CPU time per step of ``pkg``'s model in a fresh process [us] (the first 50 steps not counted)."""
-    script = STEP_SCRIPT.format(paths=", ".join(repr(p) for p in paths), pkg=pkg, steps=steps, out=str(out))
+def step_time(pkg: str, paths: list[str], steps: int, out: Path, threads: int = 1) -> tuple[float, float]:
+    """CPU and wall time per step of ``pkg``'s model in a fresh process [us] (the first 50 steps not counted)."""
+    script = STEP_SCRIPT.format(paths=", ".join(repr(p) for p in paths), pkg=pkg, steps=steps, out=str(out),
+                                threads=threads)
     proc = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, check=True,
                           env=dict(os.environ, NUMBA_NUM_THREADS="1"))
-    return float(proc.stdout.strip().splitlines()[-1])
+    cpu, wall = json.loads(proc.stdout.strip().splitlines()[-1])
+    return cpu, wall
 
 
 def main() -> None:
@@ -161,6 +167,7 @@ def main() -> None:
     parser.add_argument("--base", default="7bc2191", help="base revision (git)")
     parser.add_argument("--repeat", type=int, default=3)
     parser.add_argument("--steps", type=int, default=600)
+    parser.add_argument("--threads", type=int, default=1, help="this checkout's mooring lines on N threads")
     parser.add_argument("--json", type=Path, default=HERE / "results" / "kernel_ab.json")
     args = parser.parse_args()
     with tempfile.TemporaryDirectory() as tmp:
@@ -174,9 +181,12 @@ def main() -> None:
             outs = {}
             for label, pkg in (("base", "fmus_base"), ("this", "fmus")):
                 times, outs[label] = kernel_times(pkg)
-                step = step_time(pkg, paths, args.steps, tmp / f"tension_{label}.npy")
-                times["step + outputs (0.2-s step)"] = step
+                cpu, wall = step_time(pkg, paths, args.steps, tmp / f"tension_{label}.npy",
+                                      args.threads if label == "this" else 1)
+                times["step + outputs (0.2-s step)"] = cpu
+                times["step + outputs (0.2-s step), wall"] = wall
                 outs[label]["step + outputs (0.2-s step)"] = np.load(tmp / f"tension_{label}.npy")
+                outs[label]["step + outputs (0.2-s step), wall"] = outs[label]["step + outputs (0.2-s step)"]
                 for key, value in times.items():
                     best[label][key] = min(best[label].get(key, np.inf), value)
             for key in outs["base"]:
@@ -185,11 +195,12 @@ def main() -> None:
     for key in best["base"]:
         b, t = best["base"][key], best["this"][key]
         rows.append(f"| {key} | {b:.1f} | {t:.1f} | {b / t:.2f} | {'yes' if same[key] else 'NO'} |")
-    print(f"Base {args.base} against this checkout, best of {args.repeat}, CPU time, load average "
+    print(f"Base {args.base} against this checkout ({args.threads} thread(s)), best of {args.repeat}, CPU time, "
+          f"load average "
           f"{os.getloadavg()[0]:.1f}:\n")
     print("\n".join(rows))
     args.json.parent.mkdir(parents=True, exist_ok=True)
-    args.json.write_text(json.dumps({"base": args.base, "best_us": best, "same_bits": same,
+    args.json.write_text(json.dumps({"base": args.base, "threads": args.threads, "best_us": best, "same_bits": same,
                                      "load_average": os.getloadavg()}, indent=2))
 
 

@@ -52,6 +52,9 @@ def _parser() -> argparse.ArgumentParser:
     again.add_argument("--overwrite", action="store_true", help="replace an earlier run in --out")
     again.add_argument("--resume", action="store_true",
                        help="continue the stopped run in --out from its checkpoint (its configuration is kept)")
+    run.add_argument("--threads", default="auto", metavar="N",
+                     help="threads of the mooring lines, 1 to 64 or 'auto' (default: the cores this process may use; "
+                          "the results are the same bits for any number)")
     run.add_argument("--checkpoint-every", type=float, default=None, metavar="SECONDS",
                      help="simulated time between checkpoints (default 1200; 0: none)")
     run.set_defaults(func=commands.run_command)

@@ -127,16 +127,36 @@ def _stored_config(args: argparse.Namespace, out: Path, fmu_dir: Path):
     return replace(stored, out=out, fmu_dir=Path(fmu_dir))
 
 
+def threads_option(text: str) -> int:
+    """``--threads``: 'auto' (the cores this process may use) or an integer 1 to 64 (UsageError)."""
+    from orchestrator.limits import THREADS_RANGE, ConfigError, check_threads, default_threads
+
+    if text == "auto":
+        return default_threads()
+    try:
+        threads = int(text)
+    except ValueError:
+        raise UsageError(f"--threads {text}: 'auto' or an integer from {THREADS_RANGE[0]} to {THREADS_RANGE[1]}") \
+            from None
+    try:
+        check_threads(threads)
+    except ConfigError as exc:
+        raise UsageError(str(exc)) from None
+    return threads
+
+
 def run_command(args: argparse.Namespace) -> None:
     from orchestrator.run import CHECKPOINT_EVERY, plan, run
 
+    threads = threads_option(args.threads)
     if args.checkpoint_every is not None and not (args.checkpoint_every == 0 or args.checkpoint_every >= 60.0):
         raise UsageError(f"--checkpoint-every {args.checkpoint_every:g}: 0 (no checkpoints) or >= 60 s")
     config = run_config(args)
     check_output("--out", config.out)
     plan(config)
     checkpoint_every = CHECKPOINT_EVERY if args.checkpoint_every is None else args.checkpoint_every
-    path = run(config, overwrite=args.overwrite, resume=args.resume, checkpoint_every=checkpoint_every)
+    path = run(config, overwrite=args.overwrite, resume=args.resume, checkpoint_every=checkpoint_every,
+               threads=threads)
     print(f"wrote {path}")
     if not (config.calm or config.regular or config.offsets) and config.duration > 1200.0:
         for figure in write_report_atomically(Path(config.out)):

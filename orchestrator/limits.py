@@ -21,6 +21,7 @@ Ranges:
 from __future__ import annotations
 
 import math
+import os
 
 DT_RANGE = (0.01, 0.5)
 SEED_RANGE = (0, 2**31 - 1)
@@ -37,6 +38,8 @@ WAVE_RECORD_BYTES_PER_S = 2.25e3  # validation/run_limits.py
 #: Largest results file [bytes] (2 GiB): it is held in memory while it is created and closed.
 MAX_RESULTS_BYTES = 2 * 1024**3
 RECORD_EVERY_RANGE = (1, 1000)
+#: Threads of the mooring FMU (its ``threads`` parameter's range).
+THREADS_RANGE = (1, 64)
 #: Results are written to disk at least every this much simulated time [s].
 FLUSH_INTERVAL = 60.0
 
@@ -101,6 +104,21 @@ def check_record_every(record_every) -> None:
     lo, hi = RECORD_EVERY_RANGE
     if isinstance(record_every, bool) or not isinstance(record_every, int) or not lo <= record_every <= hi:
         raise ConfigError(f"record_every {record_every}: must be an integer {lo} to {hi}")
+
+
+def check_threads(threads) -> None:
+    lo, hi = THREADS_RANGE
+    if isinstance(threads, bool) or not isinstance(threads, int) or not lo <= threads <= hi:
+        raise ConfigError(f"--threads {threads}: an integer from {lo} to {hi}")
+
+
+def default_threads() -> int:
+    """The cores this process may run on (the CLI's ``--threads auto``), within the range."""
+    try:
+        cores = len(os.sched_getaffinity(0))
+    except (AttributeError, OSError):  # not on Linux
+        cores = os.cpu_count() or 1
+    return max(THREADS_RANGE[0], min(cores, THREADS_RANGE[1]))
 
 
 def check_size(size: int, channels: int, dt: float, record_every: int) -> None:

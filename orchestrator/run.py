@@ -32,7 +32,7 @@ from orchestrator import limits
 from orchestrator.atomic import write_atomic
 from orchestrator.checkpoint import Checkpoint, CheckpointError, read_checkpoint, write_checkpoint
 from orchestrator.config import DOFS, STEP_ORDER, RunConfig, RunPlan, fmu_paths, plan, sea_state
-from orchestrator.connections import WAVES, connections_of
+from orchestrator.connections import MOORING, WAVES, connections_of
 from orchestrator.limits import ConfigError
 from orchestrator.master import Master
 from orchestrator.progress import Progress
@@ -119,12 +119,13 @@ def _versions() -> dict[str, str]:
 
 
 def run(config: RunConfig, *, overwrite: bool = False, resume: bool = False,
-        checkpoint_every: float = CHECKPOINT_EVERY, stop=None, sync: bool = True) -> Path:
+        checkpoint_every: float = CHECKPOINT_EVERY, stop=None, sync: bool = True, threads: int = 1) -> Path:
     """Run one coupled simulation; returns the path of ``results.nc``.
 
-    The run uses one core: BLAS thread pools are limited to one thread for its duration, so its
-    numbers do not depend on the machine's thread settings (a sweep worker and a serial run give
-    identical results) and parallel runs do not compete for cores.
+    BLAS thread pools are limited to one thread for the run's duration, so its numbers do not
+    depend on the machine's thread settings (a sweep worker and a serial run give identical
+    results); the mooring lines are advanced on ``threads`` threads (the mooring FMU's
+    ``threads`` parameter), which gives the same bits for any number.
 
     Parameters
     ----------
@@ -140,6 +141,8 @@ def run(config: RunConfig, *, overwrite: bool = False, resume: bool = False,
         ``stop() -> bool``, asked whenever results are flushed: True stops the run as a signal does.
     sync : bool
         fdatasync the results and checkpoints (survive a power loss, not only a kill).
+    threads : int
+        Threads of the mooring FMU, 1 to 64 (1: the run uses one core).
 
     Raises
     ------
@@ -158,13 +161,14 @@ def run(config: RunConfig, *, overwrite: bool = False, resume: bool = False,
 
     if not (checkpoint_every == 0 or (math.isfinite(checkpoint_every) and checkpoint_every >= limits.FLUSH_INTERVAL)):
         raise ConfigError(f"--checkpoint-every {checkpoint_every:g}: 0 (none) or >= {limits.FLUSH_INTERVAL:g} s")
+    limits.check_threads(threads)
     the_plan = plan(config)
     with threadpool_limits(limits=1), StopRequests() as signals, \
             RunDirectory.claim(config.out, overwrite=overwrite, resume=resume) as directory:
         checkpoint = _resume_point(directory, config, the_plan) if resume else None
         # the live results file, its final copy, a few checkpoints of unknown size yet
         check_space(directory.path, 2 * the_plan.size, "the results")
-        return _Run(config, the_plan, directory, signals, checkpoint_every, stop, sync).execute(checkpoint)
+        return _Run(config, the_plan, directory, signals, checkpoint_every, stop, sync, threads).execute(checkpoint)
 
 
 def _resume_point(directory: RunDirectory, config: RunConfig, the_plan: RunPlan) -> Checkpoint:
@@ -205,32 +209,36 @@ class _Run:
     """The steps of one run (see :func:`run`); ``execute`` runs it and always cleans up."""
 
     def __init__(self, config: RunConfig, the_plan: RunPlan, directory: RunDirectory, signals: StopRequests,
-                 checkpoint_every: float, stop, sync: bool) -> None:
+                 checkpoint_every: float, stop, sync: bool, threads: int = 1) -> None:
         self.config, self.plan, self.directory, self.signals = config, the_plan, directory, signals
-        self.checkpoint_every, self.stop, self.sync = checkpoint_every, stop, sync
+        self.checkpoint_every, self.stop, self.sync, self.threads = checkpoint_every, stop, sync, threads
         self.results = directory.path / RESULTS
         self.slaves: dict[str, Slave] = {}
         self.master: Master | None = None
         self.recorder: Recorder | None = None
+        self._recorded: tuple[np.ndarray, ...] = ()  # the master's views of the recorded outputs, per FMU
         self.run_id = uuid.uuid4().hex
 
     # -- set-up --------------------------------------------------------------------------------
     def _initialise(self, checkpoint: Checkpoint | None) -> None:
         params = self.config.fmu_parameters()
+        if self.threads != 1:
+            params[MOORING] = {"threads": self.threads, **params[MOORING]}  # a case's own setting wins
         paths = fmu_paths(self.config)
         for name, path in paths.items():
             self.slaves[name] = Slave(path, name)
             self.slaves[name].set_parameters(params[name])
-        self.master = Master(self.slaves, connections_of(paths), STEP_ORDER, self.config.dt, self.config.extrapolation)
+        channels = self.plan.channels
+        recorded = {inst: [c[1] for c in channels if c[0] == inst] for inst in STEP_ORDER}
+        self.master = Master(self.slaves, connections_of(paths), STEP_ORDER, self.config.dt, self.config.extrapolation,
+                             recorded=recorded)
         self.master.initialise(0.0, self.config.duration, INIT_ORDER)
         if checkpoint is not None:
             for name, data in checkpoint.fmu_states.items():
                 self.slaves[name].restore_state(data)
             self.master.restore(checkpoint.step, checkpoint.history)
             self.run_id = checkpoint.run_id
-        channels = self.plan.channels
-        self._getters = [(self.slaves[inst], self.slaves[inst].vrs([c[1] for c in channels if c[0] == inst]))
-                         for inst in STEP_ORDER]
+        self._recorded = tuple(self.master.recorded(inst) for inst in STEP_ORDER)
 
     def _publish(self, checkpoint: Checkpoint | None) -> None:
         """Create (or rebuild, to resume) the results file: from here on the directory is this run's."""
@@ -257,7 +265,8 @@ class _Run:
 
     # -- stepping ------------------------------------------------------------------------------
     def _record(self) -> bool:
-        return self.recorder.append(self.master.time, np.concatenate([s.get(vrs) for s, vrs in self._getters]))
+        # the recorded outputs as the master read them after each FMU's step (views it refills)
+        return self.recorder.append(self.master.time, self._recorded)
 
     def _checkpoint(self) -> int:
         """Write the checkpoint of the current step (every result row up to it is on disk)."""

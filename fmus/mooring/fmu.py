@@ -36,10 +36,12 @@ from fmus.common.current import DDMS_CURRENT_DEPTHS, PROFILE_NODES, CurrentProfi
 from fmus.common.errors import ParameterError
 from fmus.common.fmi.adapter import DdmsSlave
 from fmus.common.fmi.guard import DeclinedStepError
+from fmus.common.fmi.slave_io import span
 from fmus.common.fmi.state_format import StateFormatError
 from fmus.common.fmi.variables import Variable, indexed
 from fmus.mooring.core.io import read_moordyn
 from fmus.mooring.core.limits import FairleadJumpError
+from fmus.mooring.core.line_threads import MAX_THREADS
 from fmus.mooring.core.model import MooringModel
 from fmus.mooring.core.system import MooringSystem, PointKind
 from fmus.mooring.core.topology import build_topology
@@ -103,6 +105,11 @@ def make_variables(positions: list[list[float]], anchored: list[bool], lines: li
                  "Highest wave frequency of the record (the waves FMU: 5 peak frequencies)", DEFAULT_BAND[1]),
         Variable("wheeler_stretching", "parameter", bool, None,
                  "Wheeler stretching of the kinematics profile up to the instantaneous surface", False),
+        Variable("threads", "parameter", int, None,
+                 f"Threads that advance the lines of a step at once, 1 to {MAX_THREADS} (the lines are split into "
+                 "groups of about equal size; the results are the same bits for any number; 1: the calling thread "
+                 "only)",
+                 1),
     ]
     for k in range(1, n + 1):
         for c, start in zip(_XYZ, positions[k - 1], strict=True):
@@ -202,14 +209,21 @@ class DdmsMooring(DdmsSlave):
         n = self.n
         self._pos = io.indices(f"fairlead_{k}_{c}" for k in range(1, n + 1) for c in _XYZ)
         self._vel = io.indices(f"fairlead_{k}_v{c}" for k in range(1, n + 1) for c in _XYZ)
+        self._motion_index = np.concatenate([self._pos, self._vel])  # one gather per step for both
         self._depths = io.indices(f"current_depth_{k}" for k in range(1, PROFILE_NODES + 1))
         self._speeds = io.indices(f"current_speed_{k}" for k in range(1, PROFILE_NODES + 1))
-        self._force = io.indices(f"fairlead_{k}_f{c}" for k in range(1, n + 1) for c in _XYZ)
-        self._tension = io.indices(f"tension_{k}" for k in range(1, n + 1))
+        self._profile = span(np.concatenate([self._depths, self._speeds]))  # the profile's key
+        # outputs written every step: slices of the variable array where the names are consecutive
+        self._force = span(io.indices(f"fairlead_{k}_f{c}" for k in range(1, n + 1) for c in _XYZ))
+        self._tension = span(io.indices(f"tension_{k}" for k in range(1, n + 1)))
         anchored = [k for k in range(1, n + 1) if f"anchor_tension_{k}" in io.by_name]
         self._anchor_k = np.array([k - 1 for k in anchored], dtype=np.intp)
-        self._anchor = io.indices(f"anchor_tension_{k}" for k in anchored)
+        self._anchor = span(io.indices(f"anchor_tension_{k}" for k in anchored))
+        self._n_anchored = len(anchored)
         self._overload = io.indices(v.name for v in io.table if v.name.endswith("_overload"))
+        self._overload_out = span(self._overload)
+        self._heading_vr = io.by_name["wave_heading"]
+        self._eta_vr = io.by_name["eta_preview"]
         self._heading = None  # the wave heading read when initialisation ended
         self.model = None
         self._model_key = None
@@ -242,6 +256,8 @@ class DdmsMooring(DdmsSlave):
             self.model = MooringModel(system, dt_max=dt_max, integrator=integrator, rho_inf=rho_inf,
                                       newmark_gamma=gamma, newmark_beta=0.25 * (gamma + 0.5) ** 2)
             self._model_key = key
+        if io["threads"] != self.model.threads:
+            self.model.set_threads(int(io["threads"]))
         heading = io["wave_heading"]
         if not (np.isfinite(heading) and abs(heading) <= 2.0 * np.pi):
             raise ParameterError("wave_heading", heading, "-2 pi <= heading <= 2 pi rad (radians, not degrees)")
@@ -260,8 +276,8 @@ class DdmsMooring(DdmsSlave):
         self._write()
 
     def do_step(self, current_time, step_size):
-        with self.guard(f"mooring step at t = {current_time:.3f} s"):
-            if self.io["wave_heading"] != self._heading:
+        with self.guard("mooring step at t = %.3f s", current_time):
+            if float(self.io.real[self._heading_vr]) != self._heading:
                 raise ParameterError("wave_heading", self.io["wave_heading"],
                                      f"{self._heading} rad, the value set when initialisation ended (it cannot "
                                      "change during a run)")
@@ -278,7 +294,7 @@ class DdmsMooring(DdmsSlave):
                 v1 = velocities + step_size * acc
             try:
                 self.state = self.model.step(current_time, step_size, p0, v0, p1, v1, self._current_profile(),
-                                             self.state, eta_preview=self.io["eta_preview"])
+                                             self.state, eta_preview=float(self.io.real[self._eta_vr]))
             except FairleadJumpError as exc:
                 raise DeclinedStepError(f"mooring step at t = {current_time:.3f} s: {exc}") from None
             self.previous = (positions, velocities)
@@ -300,6 +316,10 @@ class DdmsMooring(DdmsSlave):
     def after_restore(self):
         self._current_key = None
 
+    def release(self):
+        if self.model is not None:
+            self.model.close()
+
     # -- marshalling ---------------------------------------------------------------------------
     def _config_file(self) -> Path:
         name = self.io["config_file"]
@@ -310,20 +330,19 @@ class DdmsMooring(DdmsSlave):
         return DEFAULT_CONFIG
 
     def _motion(self) -> tuple[np.ndarray, np.ndarray]:
+        """The fairlead positions and velocities inputs, shape (n, 3) each (views of one fresh array)."""
         real = self.io.real
-        for index in (self._pos, self._vel):
-            values = real[index]
-            if not math.isfinite(values.sum()) and not np.all(np.isfinite(values)):  # finite sum: finite values
-                vr = index[int(np.argmax(~np.isfinite(values)))]
-                raise ParameterError(self.io.table[vr].name, float(real[vr]), "a finite number")
-        return real[self._pos].reshape(self.n, 3), real[self._vel].reshape(self.n, 3)
+        motion = real[self._motion_index]  # positions then velocities (a copy: kept as `previous`)
+        if not math.isfinite(motion.sum()) and not np.all(np.isfinite(motion)):  # finite sum: finite values
+            vr = self._motion_index[int(np.argmax(~np.isfinite(motion)))]
+            raise ParameterError(self.io.table[vr].name, float(real[vr]), "a finite number")
+        k = 3 * self.n
+        return motion[:k].reshape(self.n, 3), motion[k:].reshape(self.n, 3)
 
     def _current_profile(self) -> CurrentProfile:
-        depths = self.io.real[self._depths]
-        speeds = self.io.real[self._speeds]
-        key = (depths.tobytes(), speeds.tobytes())
+        key = self.io.real[self._profile].tobytes()  # depths then speeds
         if key != self._current_key:
-            self._current = CurrentProfile.from_padded(depths.copy(), speeds.copy())
+            self._current = CurrentProfile.from_padded(self.io.real[self._depths], self.io.real[self._speeds])
             self._current_key = key
         return self._current
 
@@ -332,7 +351,7 @@ class DdmsMooring(DdmsSlave):
         real = self.io.real
         real[self._force] = out.fairlead_force.ravel()
         real[self._tension] = out.tension
-        if self._anchor.size:
+        if self._n_anchored:
             real[self._anchor] = out.anchor_tension[self._anchor_k]
         if self._overload.size:
-            real[self._overload] = out.overload
+            real[self._overload_out] = out.overload

@@ -78,6 +78,25 @@ def test_instances_stepped_concurrently_from_other_threads(name, unpacked, run_h
         assert len(threaded.outputs(k)) == sc.n_steps
 
 
+def test_mooring_lines_on_two_threads_per_instance_from_two_host_threads(unpacked, run_host):
+    """Two mooring instances with threads = 2 each, stepped at once from two host threads (four
+    threads advancing lines): the same outputs as both with threads = 1 stepped in lock-step."""
+    fmu = unpacked("mooring")
+    sc = _scenario("mooring")
+
+    def args(threads):
+        return ["--instances", "2", *fmu.set_args({**sc.inputs, **sc.params_a, "threads": threads}, 0),
+                *fmu.motion_args(sc.motion_a), *fmu.set_args({**sc.inputs, **sc.params_b, "threads": threads}, 1),
+                *fmu.motion_args(sc.motion_b), *fmu.out_args(sc.outputs), "--stop", str(sc.stop), "--dt", str(sc.dt)]
+
+    threaded = run_host(fmu, *args(2), "--threaded", "1")
+    single = run_host(fmu, *args(1))
+    assert threaded.statuses == [] and threaded.stdout.endswith("DONE\n"), threaded.stdout[-2000:]
+    for k in (0, 1):
+        assert len(threaded.outputs(k)) == sc.n_steps
+        np.testing.assert_array_equal(threaded.outputs(k), single.outputs(k))
+
+
 def test_waves_in_c_host_equal_the_core_record(unpacked, run_host):
     from fmus.waves.core.model import WaveModel, WaveParameters
 

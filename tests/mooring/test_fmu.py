@@ -35,6 +35,8 @@ class Driver:
                 self.fmu.setString([self.vr[key]], [value])
             elif isinstance(value, bool):
                 self.fmu.setBoolean([self.vr[key]], [value])
+            elif isinstance(value, int):
+                self.fmu.setInteger([self.vr[key]], [value])
             else:
                 self.fmu.setReal([self.vr[key]], [float(value)])
         self.n = sum(1 for v in self.md.modelVariables if v.name.startswith("tension_"))
@@ -333,3 +335,40 @@ def test_wave_heading_cannot_change_during_a_run(build_fmu, fmi_log):
                           start_values={"wave_heading": 0.5}, logger=fmi_log, debug_logging=True, fmi_call_logger=None)
     assert "DoStep" in str(info.value)
     assert "'wave_heading'" in fmi_log.text(min_status=3) and "cannot change during a run" in fmi_log.text(min_status=3)
+
+
+def test_lines_on_two_threads_give_the_same_bits_and_free_stops_the_threads(build_fmu):
+    """threads = 2 through FMI: the forces of every step equal the one-thread run's bit for bit;
+    fmi2FreeInstance stops the instance's worker thread."""
+    import threading
+
+    path = build_fmu("mooring")
+    x0 = MooringModel(read_moordyn(DDMS_FILE)).file_positions()
+    forces = {}
+    for threads in (1, 2):
+        before = set(threading.enumerate())  # other tests' threads may come and go meanwhile
+        drv = Driver(path, start={"threads": threads, "eta_preview": 0.5})
+        drv.fmu.exitInitializationMode()
+        history = []
+        for i in range(40):
+            t = i * DT
+            pos, vel = wave_motion(x0, t + DT)
+            drv.set_motion(pos, vel)
+            drv.fmu.setReal([drv.vr["eta_preview"]], [0.5 + np.sin(0.5 * t)])
+            drv.fmu.doStep(t, DT)
+            history.append(drv.forces())
+        workers = [t for t in set(threading.enumerate()) - before if t.name.startswith("mooring-lines-")]
+        assert len(workers) == threads - 1
+        drv.close()
+        assert not any(t.is_alive() for t in workers)
+        forces[threads] = np.array(history)
+    assert np.array_equal(forces[1], forces[2])
+    assert np.abs(forces[1][-1] - forces[1][0]).max() > 1.0  # the lines moved
+
+
+@pytest.mark.parametrize("bad", [0, 65])
+def test_a_bad_thread_count_is_an_fmi_error_naming_it(build_fmu, fmi_log, bad):
+    with pytest.raises(FMICallException):
+        fmpy.simulate_fmu(str(build_fmu("mooring")), start_values={"threads": bad}, stop_time=1.0, step_size=DT,
+                          logger=fmi_log, debug_logging=True)
+    assert "'threads'" in fmi_log.text(min_status=3) and "1 to 64" in fmi_log.text(min_status=3)

@@ -76,3 +76,18 @@ def test_fairlead_jump_of_1000_m_is_refused_not_computed():
     far[3, 0] += 1000.0
     with pytest.raises(ParameterError, match=r"coupled point 4 motion.*1000 m in 0.2 s.*<= 131 m per step"):
         model.step(5.0, 0.2, x0, zero, far, zero, None, state)
+
+
+@pytest.mark.parametrize("which", [0, 1, 2, 3])
+@pytest.mark.parametrize("bad", [np.nan, np.inf])
+def test_a_non_finite_motion_is_refused_naming_the_input_and_point(which, bad):
+    model = MooringModel(read_moordyn(DDMS_FILE), dt_max=0.2)
+    state = model.init()
+    x0 = model.file_positions()
+    motion = [x0.copy(), np.zeros_like(x0), x0.copy(), np.zeros_like(x0)]
+    motion[which][6, 1] = bad
+    name = ("pos0", "vel0", "pos1", "vel1")[which]
+    with pytest.raises(ParameterError, match=rf"'{name}'.*finite values \(coupled point {model.coupled_ids[6]}\)"):
+        model.step(0.0, 0.2, motion[0], motion[1], motion[2], motion[3], None, state)
+    zero = np.zeros_like(x0)
+    assert model.step(0.0, 0.2, x0, zero, x0, zero, None, state).time == 0.2  # the model is unharmed

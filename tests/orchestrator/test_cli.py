@@ -53,6 +53,9 @@ BAD_ARGUMENTS = [
     (["run", "--regular", "30,5"], "--regular 30,5: steeper than a wave can be (H <= L/7 = 5.57 m"),
     (["run", "--regular", "2,12", "--calm"], "--calm and --regular exclude each other"),
     (["run", "--overwrite", "--resume"], "argument --resume: not allowed with argument --overwrite"),
+    (["run", "--threads", "0"], "--threads 0: an integer from 1 to 64"),
+    (["run", "--threads", "65"], "--threads 65: an integer from 1 to 64"),
+    (["run", "--threads", "many"], "--threads many: 'auto' or an integer from 1 to 64"),
     (["run", "--checkpoint-every", "5"], "--checkpoint-every 5: 0 (no checkpoints) or >= 60 s"),
     (["run", "--out", "/proc/version"], "--out /proc/version is a file, not a directory"),
     (["run", "--out", "/proc/version/x"], "--out /proc/version/x: /proc/version is a file, not a directory"),
@@ -110,6 +113,19 @@ def test_decay_run_from_the_command_line(fmu_set, tmp_path, capsys):
         assert np.all(np.diff(surge[:100]) < 0.0) and abs(surge[-1]) < 0.5  # the lines pull it back (T ~ 108 s)
         assert np.all(np.isfinite(surge))
     assert sorted(p.name for p in out.iterdir()) == ["config.json", "results.nc"]
+
+
+def test_the_mooring_threads_leave_every_result_bit_identical(fmu_set, tmp_path, capsys):
+    values = {}
+    for threads in ("1", "2"):
+        out = tmp_path / f"threads{threads}"
+        main(["run", "--duration", "20", "--threads", threads, "--out", str(out), "--fmu-dir", str(fmu_set)])
+        with xr.open_dataset(out / "results.nc", engine="h5netcdf") as ds:
+            values[threads] = {k: ds[k].values.copy() for k in ds.data_vars if ds[k].dtype.kind == "f"}
+    assert len(values["1"]) > 50 and values["1"].keys() == values["2"].keys()
+    for key, one in values["1"].items():
+        assert np.array_equal(one, values["2"][key], equal_nan=True), key
+    assert np.ptp(values["1"]["tension_1"]) > 0.0  # the lines moved (the comparison can fail)
 
 
 def test_earlier_results_refused_unless_overwrite_and_never_mixed(fmu_set, tmp_path, capsys):

@@ -17,9 +17,10 @@ import logging
 
 import numpy as np
 
+from fmus.common.derived_cache import cached_arrays
 from fmus.common.errors import ConvergenceError, ParameterError
 from fmus.mooring.core.catenary import solve_catenary
-from fmus.mooring.core.system import MooringSystem
+from fmus.mooring.core.system import MooringSystem, PointKind
 from fmus.mooring.core.topology import Topology
 
 logger = logging.getLogger(__name__)
@@ -127,3 +128,41 @@ def catenary_guess(system: MooringSystem, topology: Topology, start: np.ndarray,
         mean_tension = new
     x, z, _ = sol.profile(s_anchor)
     return anchor + np.outer(x, u) + np.outer(z, [0.0, 0.0, 1.0])
+
+
+#: The modules whose code computes the first guess (their source is part of the cache key): this
+#: one (which chains hang), the catenary and the fsolve it calls, the system's weights and tension
+#: laws, the topology.
+GUESS_SOURCES = ("fmus.mooring.core.initial", "fmus.mooring.core.catenary", "fmus.mooring.core.system",
+                 "fmus.mooring.core.tension", "fmus.mooring.core.topology", "scipy.version")
+
+
+def _free_end(system: MooringSystem, topology: Topology, pid: int) -> bool:
+    """A Free point holding a single line (not a junction)."""
+    return system.points[pid].kind is PointKind.FREE and pid not in topology.junction_ids
+
+
+def first_guess(system: MooringSystem, topology: Topology, ends: np.ndarray) -> np.ndarray:
+    """Every chain's nodes on its catenary (or hanging) between the end positions in ``ends``.
+
+    ``ends``: node positions, shape (n_nodes, 3), with every chain's end nodes in place. Kept in
+    the derived-array cache (:mod:`fmus.common.derived_cache`): a pure function of the system, the
+    end positions and the code of the guess (the catenary solve imports scipy.optimize, 0.3 s of a
+    start); the statics from it are the same bits either way.
+    """
+    def build() -> dict[str, np.ndarray]:
+        ar = topology.arrays
+        x = ends.copy()
+        for c, ch in enumerate(topology.chains):
+            first = ar.node_start[c]
+            last = first + ar.node_count[c] - 1
+            if _free_end(system, topology, ch.end_point):
+                x[first : last + 1] = hanging_guess(system, topology, x[first].copy(), x[last].copy(), c, True)
+            elif _free_end(system, topology, ch.start_point):
+                x[first : last + 1] = hanging_guess(system, topology, x[last].copy(), x[first].copy(), c, False)
+            else:
+                x[first : last + 1] = catenary_guess(system, topology, x[first].copy(), x[last].copy(), c)
+        return {"x": x}
+
+    inputs = {"system": system, "ends": ends}
+    return cached_arrays("mooring-first-guess", inputs, build, ("x",), GUESS_SOURCES, skip=("source",))["x"]

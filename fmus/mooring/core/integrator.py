@@ -41,12 +41,14 @@ from fmus.mooring.core.substep import (
 from fmus.mooring.core.topology import NODE_COUPLED, NODE_FIXED, NODE_FREE
 
 __all__ = ["STATUS_NO_CONVERGENCE", "STATUS_NOT_FINITE", "STATUS_OK", "STATUS_SINGULAR", "STATUS_STEP_TOO_SMALL",
-           "advance", "end_reactions", "hermite", "state_work", "static_solve", "work_arrays"]
+           "advance", "advance_clusters", "cluster_outcomes", "end_kinematics", "end_reactions", "finish_advance",
+           "hermite", "state_work", "static_solve", "work_arrays"]
 
 # The clusters' loop is written for prange but compiled serial (parallel=False): with numba's TBB
 # layer (chosen when libtbb is installed, as for Ecos) a process spun for ever at exit, and the
-# workqueue layer aborts when a host steps two mooring instances from two threads; the serial
-# loop gives the same bits (tests/mooring/test_parallel.py) and was as fast on this shared machine.
+# workqueue layer aborts when a host steps two mooring instances from two threads. Lines run in
+# parallel on plain Python threads instead (fmus.mooring.core.line_threads: advance_clusters
+# releases the GIL), with the same bits (tests/mooring/test_parallel.py).
 
 
 
@@ -249,16 +251,70 @@ def _advance_cluster(ar, q, x, v, a, span, h_next, h_max, h_min, p0, v0, p1, v1,
     return STATUS_OK, 0.0
 
 
-@njit(cache=True, parallel=False)
+@njit(cache=True, nogil=True, parallel=False)
+def advance_clusters(q_lo, q_hi, ar, x, v, a, span, h_next, h_max, h_min, p0, v0, p1, v1, cur_d, cur_s, wg, f0, f1,
+                     s0, s1, kin_t0, ramp_time, fu, fa, zeta, am, af, beta, gamma, lumped, xtol, max_iter, atol, rtol,
+                     ttol, work_arrays, state_work, status, where, per_cluster):
+    """Advance clusters ``q_lo .. q_hi - 1`` over the macro step (the arguments of :func:`advance`).
+
+    Their outcome goes to their rows of ``status`` (int64), ``where`` (the time of a failure [s])
+    and ``per_cluster`` (counters, shape (n_clusters, 4)); nothing else is shared between
+    clusters, so disjoint ranges can run on different threads at the same time (the GIL is
+    released).
+    """
+    for q in prange(q_lo, q_hi):
+        st, tau = _advance_cluster(ar, q, x, v, a, span, h_next, h_max, h_min, p0, v0, p1, v1, cur_d, cur_s, wg, f0,
+                                   f1, s0, s1, kin_t0, ramp_time, fu, fa, zeta, am, af, beta, gamma, lumped, xtol,
+                                   max_iter, atol, rtol, ttol, per_cluster, work_arrays, state_work)
+        status[q] = st
+        where[q] = tau
+
+
+@njit(cache=True, nogil=True)
+def end_kinematics(ar, q_lo, q_hi, x, span, wg, f0, f1, s0, s1, kin_t0, ramp_time, fu, fa, zeta):
+    """Node wave kinematics at the end of the step (for the outputs) of clusters q_lo .. q_hi - 1."""
+    if wg.meta[META_ON] == 0.0:
+        return
+    ramp = 1.0
+    if ramp_time > 0.0:
+        ramp = min(max((kin_t0 + span) / ramp_time, 0.0), 1.0)
+    for q in range(q_lo, q_hi):
+        lo, hi = _cluster_nodes(ar, q)
+        node_kinematics(wg, f0, f1, s0, s1, 1.0, span, ramp, x, lo, hi, fu, fa, zeta)
+
+
+@njit(cache=True, nogil=True)
+def finish_advance(ar, x, span, wg, f0, f1, s0, s1, kin_t0, ramp_time, fu, fa, zeta, counters, status, where,
+                   per_cluster):
+    """After every cluster ran (:func:`advance_clusters`): counters summed in cluster order, the
+    lowest-numbered failure, the node kinematics at the end of the step; returns as :func:`advance`."""
+    n_clusters = status.shape[0]
+    for q in range(n_clusters):
+        for j in range(4):
+            counters[j] += per_cluster[q, j]
+    for q in range(n_clusters):
+        if status[q] != STATUS_OK:
+            return status[q], q, where[q]
+    end_kinematics(ar, 0, n_clusters, x, span, wg, f0, f1, s0, s1, kin_t0, ramp_time, fu, fa, zeta)
+    return STATUS_OK, -1, 0.0
+
+
+def cluster_outcomes(n_clusters: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The ``status``, ``where`` and ``per_cluster`` arrays of :func:`advance_clusters`, zeroed."""
+    return (np.zeros(n_clusters, dtype=np.int64), np.zeros(n_clusters), np.zeros((n_clusters, 4), dtype=np.int64))
+
+
+@njit(cache=True, nogil=True)
 def advance(ar, x, v, a, span, h_next, h_max, h_min, p0, v0, p1, v1, cur_d, cur_s, wg, f0, f1, s0, s1,
             kin_t0, ramp_time, fu, fa, zeta, am, af, beta, gamma, lumped, xtol, max_iter, atol, rtol, ttol, counters,
             work_arrays, state_work):
-    """Advance all clusters over one macro step of length ``span`` (clusters in turn: see the note above).
+    """Advance all clusters over one macro step of length ``span``, in turn, in this thread.
 
     The clusters are independent over a macro step (the coupled points' motion is given): each
-    runs on one thread with its own rows of every array (:func:`_advance_cluster`), so the result
-    is bit-identical for any number of threads (``NUMBA_NUM_THREADS``); the failing cluster
-    reported is the lowest-numbered one.
+    works on its own rows of every array (:func:`_advance_cluster`), so they can also be split
+    over threads (:func:`advance_clusters` per range of clusters, then :func:`finish_advance`;
+    :mod:`fmus.mooring.core.line_threads`) with the same bits; the failing cluster reported is
+    the lowest-numbered one.
 
     Parameters
     ----------
@@ -308,29 +364,15 @@ def advance(ar, x, v, a, span, h_next, h_max, h_min, p0, v0, p1, v1, cur_d, cur_
     tau : float
         Time since the start of the macro step where it failed [s].
     """
-    n_nodes = x.shape[0]
     n_clusters = ar.cluster_ptr.shape[0] - 1
     status = np.zeros(n_clusters, dtype=np.int64)
     where = np.zeros(n_clusters)
     per_cluster = np.zeros((n_clusters, 4), dtype=np.int64)
-    for q in prange(n_clusters):
-        st, tau = _advance_cluster(ar, q, x, v, a, span, h_next, h_max, h_min, p0, v0, p1, v1, cur_d, cur_s, wg, f0,
-                                   f1, s0, s1, kin_t0, ramp_time, fu, fa, zeta, am, af, beta, gamma, lumped, xtol,
-                                   max_iter, atol, rtol, ttol, per_cluster, work_arrays, state_work)
-        status[q] = st
-        where[q] = tau
-    for q in range(n_clusters):
-        for j in range(4):
-            counters[j] += per_cluster[q, j]
-    for q in range(n_clusters):
-        if status[q] != STATUS_OK:
-            return status[q], q, where[q]
-    if wg.meta[META_ON] != 0.0:  # node kinematics at the end of the step (for the outputs)
-        ramp = 1.0
-        if ramp_time > 0.0:
-            ramp = min(max((kin_t0 + span) / ramp_time, 0.0), 1.0)
-        node_kinematics(wg, f0, f1, s0, s1, 1.0, span, ramp, x, 0, n_nodes, fu, fa, zeta)
-    return STATUS_OK, -1, 0.0
+    advance_clusters(0, n_clusters, ar, x, v, a, span, h_next, h_max, h_min, p0, v0, p1, v1, cur_d, cur_s, wg, f0, f1,
+                     s0, s1, kin_t0, ramp_time, fu, fa, zeta, am, af, beta, gamma, lumped, xtol, max_iter, atol, rtol,
+                     ttol, work_arrays, state_work, status, where, per_cluster)
+    return finish_advance(ar, x, span, wg, f0, f1, s0, s1, kin_t0, ramp_time, fu, fa, zeta, counters, status, where,
+                          per_cluster)
 
 
 @njit(cache=True)
@@ -476,23 +518,26 @@ def static_solve(ar, x, cur_d, cur_s, rtol, max_iter, max_move, iterations, line
     return STATUS_OK, -1, 0.0
 
 
-@njit(cache=True)
-def end_reactions(ar, x, v, cur_d, cur_s, fu, fa, zeta, out):
+@njit(cache=True, nogil=True)
+def end_reactions(ar, x, v, cur_d, cur_s, fu, fa, zeta, out, q_lo=0, q_hi=-1):
     """Force of each chain on its two end points [N] (no inertia), MoorDyn's end-node Fnet.
 
     ``out`` has shape (n_chains, 2, 3): [c, 0] at the chain start, [c, 1] at its end. It is
     the end node's elastic and damping tension pull, half-element weight and buoyancy of the
     wetted part, drag and Froude-Krylov shares, seabed contact, and the point's own weight and
-    drag. Only the end elements are evaluated.
+    drag. Only the end elements are evaluated. With ``q_lo``, ``q_hi``: only the chains of
+    clusters q_lo .. q_hi - 1 (q_hi = -1: to the last); each chain's rows are its own.
     """
-    n_chains = ar.node_start.shape[0]
+    n_clusters = ar.cluster_ptr.shape[0] - 1
+    q_stop = n_clusters if q_hi < 0 else q_hi
     node_count = ar.node_count
     m_max = 0
-    for c in range(n_chains):
+    for c in range(node_count.shape[0]):
         m_max = max(m_max, node_count[c])
     res = np.empty((m_max, 3))
     blk = np.empty((1, 3, 3))
-    for c in range(n_chains):
+    for cc in range(ar.cluster_ptr[q_lo], ar.cluster_ptr[q_stop]):
+        c = ar.cluster_chains[cc]
         m = node_count[c]
         assemble_chain(c, ar, x, v, v, cur_d, cur_s, fu, fa, zeta, 0.0, 0.0, False, False, True, res, blk, blk, blk,
                        0, 1)

@@ -32,22 +32,33 @@ class FairleadJumpError(ParameterError):
     """A coupled point moved farther in one step than the lines can follow (the step is refused)."""
 
 
-@njit(cache=True)
-def line_extremes(ar, x, v, n_lines, strain_ratio, strain_elem, tension_ratio, tension_elem, strain, force):
+@njit(cache=True, nogil=True)
+def line_extremes(ar, x, v, strain_ratio, strain_elem, tension_ratio, tension_elem, strain, force, q_lo=0, q_hi=-1):
     """Per file line: the largest strain / table limit and axial force / MBL ratios and their elements.
 
-    Outputs (shape (n_lines,)): ``strain_ratio``, ``tension_ratio`` (0 if the law or the MBL sets
+    Outputs (shape (number of file lines,)): ``strain_ratio``, ``tension_ratio`` (0 if the law or the MBL sets
     no limit), ``strain_elem``, ``tension_elem`` (element indices), and per element (n_elements,)
     ``strain`` [-] and ``force`` [N] (the force only where the strain reaches 90 % of the strain
     at the MBL, ``type_strain_mbl``; 0 elsewhere). Returns True if any line is beyond a limit.
+    With ``q_lo``, ``q_hi``: only the lines of the chains of clusters q_lo .. q_hi - 1 (q_hi = -1:
+    to the last; a line lies in one chain, so disjoint ranges write disjoint entries).
     """
-    for ln in range(n_lines):
-        strain_ratio[ln] = 0.0
-        tension_ratio[ln] = 0.0
-        strain_elem[ln] = -1
-        tension_elem[ln] = -1
+    n_clusters = ar.cluster_ptr.shape[0] - 1
+    q_stop = n_clusters if q_hi < 0 else q_hi
+    cc_lo = ar.cluster_ptr[q_lo]
+    cc_hi = ar.cluster_ptr[q_stop]
+    for cc in range(cc_lo, cc_hi):
+        c = ar.cluster_chains[cc]
+        e0 = ar.node_start[c] - c
+        for k in range(ar.node_count[c] - 1):
+            ln = ar.elem_line[e0 + k]
+            strain_ratio[ln] = 0.0
+            tension_ratio[ln] = 0.0
+            strain_elem[ln] = -1
+            tension_elem[ln] = -1
     over = False
-    for c in range(ar.node_start.shape[0]):
+    for cc in range(cc_lo, cc_hi):
+        c = ar.cluster_chains[cc]
         i0 = ar.node_start[c]
         e0 = i0 - c
         for k in range(ar.node_count[c] - 1):

@@ -16,20 +16,19 @@ Coupled points are indexed in file order (``system.coupled_points``).
 from __future__ import annotations
 
 import logging
-import math
 
 import numpy as np
 
 from fmus.common.current import CurrentProfile
-from fmus.common.derived_cache import cached_arrays
 from fmus.common.errors import ConvergenceError, ParameterError, require
-from fmus.mooring.core.initial import catenary_guess, hanging_guess
+from fmus.mooring.core.initial import first_guess
 from fmus.mooring.core.integrator import (
     STATUS_NO_CONVERGENCE,
     STATUS_NOT_FINITE,
     STATUS_OK,
     STATUS_SINGULAR,
     STATUS_STEP_TOO_SMALL,
+    cluster_outcomes,
     end_reactions,
     state_work,
     static_solve,
@@ -38,20 +37,14 @@ from fmus.mooring.core.integrator import (
 from fmus.mooring.core.kernels import ENV_DRAG_R, ENV_SMOOTH, GAUSS_R, NODES_R, element_forces
 from fmus.mooring.core.kinematics_grid import empty_grid
 from fmus.mooring.core.limits import JUMP_FRACTION, FairleadJumpError, line_extremes, warn_overloads
-from fmus.mooring.core.macro_step import advance_and_measure, scatter_end_forces
+from fmus.mooring.core.line_threads import LineThreads, split_clusters
+from fmus.mooring.core.macro_step import advance_lines, motion_suspect, scatter_end_forces
 from fmus.mooring.core.state import MooringOutputs, MooringState
 from fmus.mooring.core.system import MooringSystem, PointKind
 from fmus.mooring.core.topology import build_topology
 from fmus.mooring.core.wave_kinematics import WaveKinematics, WaveKinematicsParameters
 
 logger = logging.getLogger(__name__)
-
-#: The modules whose code computes the statics' first guess (their source is part of the cache key):
-#: this one (which chains hang), the guesses, the catenary and the fsolve it calls, the system's
-#: weights and tension laws, the topology.
-GUESS_SOURCES = ("fmus.mooring.core.model", "fmus.mooring.core.initial", "fmus.mooring.core.catenary",
-                 "fmus.mooring.core.system", "fmus.mooring.core.tension", "fmus.mooring.core.topology",
-                 "scipy.version")
 
 #: Most Newmark sub-steps of one step (before halvings): bounds the work of a tiny dt_max.
 MAX_SUBSTEPS = 1000
@@ -112,13 +105,15 @@ class MooringModel:
         half to each: MoorDyn's lumped drag) or at its two Gauss points.
     jump_fraction : float
         A coupled point may move at most this fraction of its shortest attached chain in one step.
+    threads : int
+        Threads that advance the clusters of a step at once (:meth:`set_threads`).
     """
 
     def __init__(self, system: MooringSystem, *, dt_max: float = 0.1, mass: str = "lumped",
                  integrator: str = "generalized-alpha", rho_inf: float = 0.9, newmark_beta: float = 0.25,
                  newmark_gamma: float = 0.5, xtol: float = 1e-5, max_iter: int = 30, max_halvings: int = 6,
                  error_atol: float = 1e-3, error_rtol: float = 0.05, error_ttol: float = 0.01,
-                 drag: str = "nodes", jump_fraction: float = JUMP_FRACTION) -> None:
+                 drag: str = "nodes", jump_fraction: float = JUMP_FRACTION, threads: int = 1) -> None:
         require(np.isfinite(dt_max) and dt_max > 0.0, "dt_max", dt_max, "> 0 s")
         require(mass in ("lumped", "consistent"), "mass", mass, "'lumped' or 'consistent'")
         require(integrator in INTEGRATORS, "integrator", integrator, " | ".join(INTEGRATORS))
@@ -157,6 +152,8 @@ class MooringModel:
         self.counters = np.zeros(4, dtype=np.int64)  # Newton iterations, sub-steps, rejections, failed solves
         self._work = work_arrays(self.n_nodes)
         self._state_work = state_work(self.n_nodes)
+        self._outcomes = cluster_outcomes(self.n_clusters)
+        self.set_threads(threads)
         self._chain_ends = self._end_table()
         self._jump_limit = self._jump_limits()
         self._jump_limit_sq = self._jump_limit**2 * (1.0 + 1e-12)  # the exact test runs near the limit
@@ -171,6 +168,29 @@ class MooringModel:
         self._extreme_buffers = (np.zeros(n_lines), np.zeros(n_lines, dtype=np.int64), np.zeros(n_lines),
                                  np.zeros(n_lines, dtype=np.int64), np.zeros(self.arrays.elem_length.shape[0]),
                                  np.zeros(self.arrays.elem_length.shape[0]))
+
+    def set_threads(self, threads: int) -> None:
+        """Advance the clusters of a step on ``threads`` threads (1 to 64; 1: this thread only).
+
+        The clusters are split into contiguous ranges of about equal node counts, at most one per
+        cluster; the results are the same bits for any number (docs/performance.md).
+        """
+        old = getattr(self, "_threads", None)
+        self._threads = LineThreads(threads)
+        if old is not None:
+            old.close()
+        ptr, chains, counts = self.arrays.cluster_ptr, self.arrays.cluster_chains, self.arrays.node_count
+        nodes = [int(counts[chains[ptr[q]:ptr[q + 1]]].sum()) for q in range(self.n_clusters)]
+        self._parts = split_clusters(nodes, threads)
+
+    @property
+    def threads(self) -> int:
+        """Threads in use: the ranges of clusters a step is split into."""
+        return len(self._parts)
+
+    def close(self) -> None:
+        """Stop the worker threads (a later step starts them again)."""
+        self._threads.close()
 
     @property
     def newton_iterations(self) -> int:
@@ -242,14 +262,15 @@ class MooringModel:
 
     # ------------------------------------------------------------------------------ helpers
     def _coupled_array(self, value, name: str) -> np.ndarray:
-        arr = np.asarray(value, dtype=float)
+        arr = np.ascontiguousarray(value, dtype=float)
         if arr.shape != (self.n_coupled, 3):
             raise ParameterError(name, arr.shape, f"an array of shape ({self.n_coupled}, 3)")
-        # a finite sum means finite values (the per-value check runs only when it is not)
-        if not math.isfinite(arr.sum()) and not np.all(np.isfinite(arr)):
+        return arr
+
+    def _check_finite(self, arr: np.ndarray, name: str) -> None:
+        if not np.all(np.isfinite(arr)):
             bad = int(np.argwhere(~np.isfinite(arr))[0][0])
             raise ParameterError(name, arr[bad].tolist(), f"finite values (coupled point {self.coupled_ids[bad]})")
-        return np.ascontiguousarray(arr)
 
     def _current_arrays(self, current: CurrentProfile | None) -> tuple[np.ndarray, np.ndarray]:
         """Depths and speeds of ``current`` (no current: one zero node), kept for the profile object in
@@ -273,10 +294,6 @@ class MooringModel:
                     x[node] = coupled[ar.node_cp[node]]
                 else:
                     x[node] = pts[pid].position
-
-    def _free_end(self, pid: int) -> bool:
-        """A Free point holding a single line (not a junction)."""
-        return self.system.points[pid].kind is PointKind.FREE and pid not in self.topology.junction_ids
 
     def use_wave_kinematics(self, params: WaveKinematicsParameters | None) -> None:
         """Switch the wave kinematics on the lines on (with these parameters) or off (None).
@@ -324,7 +341,7 @@ class MooringModel:
         cur_d, cur_s = self._current_arrays(current)
         x = np.zeros((self.n_nodes, 3))
         self._place_ends(x, coupled)
-        x = self._statics(self._first_guess(x), cur_d, cur_s, rtol, max_iter, time)
+        x = self._statics(first_guess(self.system, self.topology, x), cur_d, cur_s, rtol, max_iter, time)
         if self._rest is None or self.waves is None:
             self._rest = x.copy()  # where the kinematics grid goes
         zeros = np.zeros_like(x)
@@ -338,33 +355,6 @@ class MooringModel:
             wave_field=self._no_field[0].copy(), wave_surface=self._no_field[1].copy(), overload=np.zeros(n_lines),
             overload_active=np.zeros(n_lines))
         return self._check_limits(state)
-
-    def _first_guess(self, ends: np.ndarray) -> np.ndarray:
-        """Every chain's nodes on its catenary (or hanging) between the end positions in ``ends``.
-
-        Kept in the derived-array cache (:mod:`fmus.common.derived_cache`): a pure function of the
-        system, the end positions and the code of the guess (the catenary solve imports
-        scipy.optimize, 0.3 s of a start); the statics from it are the same bits either way.
-        """
-        def build() -> dict[str, np.ndarray]:
-            ar = self.arrays
-            x = ends.copy()
-            for c, ch in enumerate(self.topology.chains):
-                first = ar.node_start[c]
-                last = first + ar.node_count[c] - 1
-                if self._free_end(ch.end_point):
-                    x[first : last + 1] = hanging_guess(self.system, self.topology, x[first].copy(), x[last].copy(),
-                                                        c, True)
-                elif self._free_end(ch.start_point):
-                    x[first : last + 1] = hanging_guess(self.system, self.topology, x[last].copy(), x[first].copy(),
-                                                        c, False)
-                else:
-                    x[first : last + 1] = catenary_guess(self.system, self.topology, x[first].copy(),
-                                                         x[last].copy(), c)
-            return {"x": x}
-
-        inputs = {"system": self.system, "ends": ends}
-        return cached_arrays("mooring-first-guess", inputs, build, ("x",), GUESS_SOURCES, skip=("source",))["x"]
 
     def _statics(self, x: np.ndarray, cur_d: np.ndarray, cur_s: np.ndarray, rtol: float, max_iter: int,
                  time: float) -> np.ndarray:
@@ -459,9 +449,12 @@ class MooringModel:
             If Newton fails even at the smallest sub-step; names the time and the lines.
         """
         require(np.isfinite(dt) and dt > 0.0, "dt", dt, "> 0 s")
-        arrays = [self._coupled_array(v, n) for v, n in ((pos0, "pos0"), (vel0, "vel0"), (pos1, "pos1"),
-                                                         (vel1, "vel1"))]
-        self._check_jump(t, dt, arrays[0], arrays[2])
+        names = ("pos0", "vel0", "pos1", "vel1")
+        arrays = [self._coupled_array(v, n) for v, n in zip((pos0, vel0, pos1, vel1), names, strict=True)]
+        if motion_suspect(*arrays, self._jump_limit_sq):  # one compiled pass; the exact checks only then
+            for arr, name in zip(arrays, names, strict=True):
+                self._check_finite(arr, name)
+            self._check_jump(t, dt, arrays[0], arrays[2])
         cur_d, cur_s = self._current_arrays(current)
         require(dt / self.dt_max <= MAX_SUBSTEPS * (1.0 + 1e-9), "dt_max", self.dt_max,
                 f">= {dt / MAX_SUBSTEPS:.3g} s for a step of {dt:g} s (at most {MAX_SUBSTEPS} sub-steps per step)")
@@ -499,11 +492,11 @@ class MooringModel:
         am, af, beta, gamma = self.alpha
         h_max = min(self.dt_max, float(dt))
         ends = np.empty((len(self.topology.chains), 2, 3))
-        status, cluster, tau, any_over = advance_and_measure(
-            self.arrays, x, v, a, float(dt), substeps, h_max, min(self.h_min, h_max), *arrays, cur_d, cur_s, grid,
-            field0, field, surface0, surface, float(t), ramp, fu, fa, zeta, am, af, beta, gamma,
-            self.lumped, self.xtol, self.max_iter, self.error_atol, self.error_rtol, self.error_ttol, self.counters,
-            self._work, self._state_work, len(self.system.lines), self._extreme_buffers, ends)
+        status, cluster, tau, any_over = advance_lines(
+            self._threads, self._parts, self._outcomes, self.arrays, x, v, a, float(dt), substeps, h_max,
+            min(self.h_min, h_max), *arrays, cur_d, cur_s, grid, field0, field, surface0, surface, float(t), ramp,
+            fu, fa, zeta, am, af, beta, gamma, self.lumped, self.xtol, self.max_iter, self.error_atol,
+            self.error_rtol, self.error_ttol, self.counters, self._work, self._state_work, self._extreme_buffers, ends)
         if status != STATUS_OK:
             raise ConvergenceError(f"mooring step failed on line(s) {self.cluster_lines(cluster)}: "
                                    f"{_REASONS[status]} at the smallest sub-step {self.h_min:.3g} s", time=t + tau)
@@ -522,7 +515,7 @@ class MooringModel:
         """
         s_ratio, s_elem, t_ratio, t_elem, strain, force = self._extreme_buffers
         if any_over is None:
-            any_over = line_extremes(self.arrays, state.positions, state.velocities, len(self.system.lines), s_ratio,
+            any_over = line_extremes(self.arrays, state.positions, state.velocities, s_ratio,
                                      s_elem, t_ratio, t_elem, strain, force)
         if not any_over and not np.count_nonzero(state.overload_active):
             return state
