@@ -42,11 +42,11 @@ def run_fmus(duration: float, out: Path) -> float:
     return time.perf_counter() - wall
 
 
-def run_cores(duration: float, timing: dict | None = None) -> tuple[float, np.ndarray]:
+def run_cores(duration: float, timing: dict | None = None, threads: int = 1) -> tuple[float, np.ndarray]:
     """The coupled system with the cores called directly (mirrors the adapters and the master).
 
     Returns the wall time (set-up included) and the surge record; ``timing`` (optional) gets
-    ``setup_s``, the wall time before the first step.
+    ``setup_s``, the wall time before the first step; ``threads``: the mooring lines' threads.
     """
     from fmus.common.current import CurrentProfile
     from fmus.hull.core.config import DEFAULT_HULL_FILE, load_hull_config
@@ -65,7 +65,8 @@ def run_cores(duration: float, timing: dict | None = None) -> tuple[float, np.nd
     config = load_hull_config(DEFAULT_HULL_FILE)
     hull = HullModel(load_database(config.database_path), config, HullParameters(eta_preview_at_step_end=True), dt=DT)
     system = read_moordyn(DEFAULT_CONFIG)
-    mooring = MooringModel(system, dt_max=DT)  # the DDMS mooring FMU's defaults: dt_max 0.2 s, kinematics on
+    mooring = MooringModel(system, dt_max=DT, threads=threads)  # the DDMS mooring FMU's defaults: dt_max 0.2 s,
+    # kinematics on
     mooring.use_wave_kinematics(WaveKinematicsParameters(
         heading=0.0, preview_time=60.0, band=DEFAULT_BAND, inputs_at_step_end=True,
         ramp_time=system.environment.wave_ramp_time))

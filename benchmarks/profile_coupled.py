@@ -75,18 +75,18 @@ def _group(filename: str, name: str) -> str:
     return "other (builtins, ctypes, h5py)"
 
 
-def profile_fmus(duration: float, tmp: Path) -> dict:
+def profile_fmus(duration: float, tmp: Path, threads: int = 1) -> dict:
     from orchestrator.run import RunConfig, run
 
     fmu_dir = ROOT / "build" / "fmus"
-    run(RunConfig(duration=60.0, out=tmp / "warm", fmu_dir=fmu_dir))
+    run(RunConfig(duration=60.0, out=tmp / "warm", fmu_dir=fmu_dir), threads=threads)
     wall = time.perf_counter()
-    run(RunConfig(duration=duration, out=tmp / "plain", fmu_dir=fmu_dir))
+    run(RunConfig(duration=duration, out=tmp / "plain", fmu_dir=fmu_dir), threads=threads)
     plain = time.perf_counter() - wall
     prof = cProfile.Profile()
     wall = time.perf_counter()
     prof.enable()
-    run(RunConfig(duration=duration, out=tmp / "profiled", fmu_dir=fmu_dir))
+    run(RunConfig(duration=duration, out=tmp / "profiled", fmu_dir=fmu_dir), threads=threads)
     prof.disable()
     profiled = time.perf_counter() - wall
     stats = pstats.Stats(prof)
@@ -120,7 +120,7 @@ class Timers:
         return timed
 
 
-def profile_cores(duration: float) -> tuple[dict, object, object, object]:
+def profile_cores(duration: float, threads: int = 1) -> tuple[dict, object, object, object]:
     """The direct-core loop with timers; returns the shares and the mooring model and state."""
     from coupled_speed import run_cores
 
@@ -128,9 +128,9 @@ def profile_cores(duration: float) -> tuple[dict, object, object, object]:
     import fmus.mooring.core.model as mooring_model
 
     timers = Timers()
-    originals = (hull_model.hull_step, mooring_model.advance_and_measure)
+    originals = (hull_model.hull_step, mooring_model.advance_lines)
     hull_model.hull_step = timers.wrap(HULL_KERNEL, originals[0])
-    mooring_model.advance_and_measure = timers.wrap(ADVANCE, originals[1])
+    mooring_model.advance_lines = timers.wrap(ADVANCE, originals[1])
     captured = {}
     step_m, out_m = mooring_model.MooringModel.step, mooring_model.MooringModel.outputs
     step_h = hull_model.HullModel.step
@@ -148,12 +148,12 @@ def profile_cores(duration: float) -> tuple[dict, object, object, object]:
     hull_model.HullModel.step = timers.wrap("hull step (all)", step_h)
     WaveModel.outputs = timers.wrap("waves outputs", out_w)
     try:
-        run_cores(60.0)
+        run_cores(60.0, threads=threads)
         timers.total.clear()
         timing: dict = {}
-        wall, _ = run_cores(duration, timing)
+        wall, _ = run_cores(duration, timing, threads=threads)
     finally:
-        hull_model.hull_step, mooring_model.advance_and_measure = originals
+        hull_model.hull_step, mooring_model.advance_lines = originals
         mooring_model.MooringModel.step, mooring_model.MooringModel.outputs = step_m, out_m
         hull_model.HullModel.step = step_h
         WaveModel.outputs = out_w
@@ -317,10 +317,11 @@ def main() -> None:
     parser.add_argument("--duration", type=float, default=1800.0)
     parser.add_argument("--json", type=Path, default=RESULTS)
     parser.add_argument("--skip-fmus", action="store_true", help="profile the direct cores only")
+    parser.add_argument("--threads", type=int, default=1, help="threads of the mooring lines (default 1)")
     args = parser.parse_args()
     logging.basicConfig(level=logging.WARNING)
     result: dict = {"duration_s": args.duration}
-    cores, model, state, _ = profile_cores(args.duration)
+    cores, model, state, _ = profile_cores(args.duration, args.threads)
     result["cores"] = cores
     counters = [int(c) for c in model.counters]
     names = ("newton_iterations", "substeps", "rejected", "failed")
@@ -329,7 +330,7 @@ def main() -> None:
     result["kernels"] = profile_kernels(model, state, advance_s, counters[1] // model.n_clusters)
     if not args.skip_fmus:
         with tempfile.TemporaryDirectory() as tmp:
-            result["fmus"] = profile_fmus(args.duration, Path(tmp))
+            result["fmus"] = profile_fmus(args.duration, Path(tmp), args.threads)
     args.json.parent.mkdir(parents=True, exist_ok=True)
     args.json.write_text(json.dumps(result, indent=2))
     if "fmus" in result:

@@ -21,9 +21,10 @@
 
 Each measurement alternates with its MoorDyn peer ``--repeat`` times (the machine is shared);
 the best and the spread of each ratio are reported, with the wall time per simulated hour.
-``--threads 1,2`` repeats (1) and (2) with each number of numba threads (our kernels give the
-same bits for any: the choice is speed only, and on a machine whose cores are busy with other
-jobs one thread can be faster).
+``--threads 1,2`` repeats (1) and (2) with each number of threads of the mooring lines (the mooring
+FMU's ``threads`` parameter, ``orchestrator run --threads``; the results are the same bits for any:
+the choice is speed only, and on a machine whose cores are busy with other jobs one thread can be
+faster).
 """
 
 from __future__ import annotations
@@ -54,8 +55,9 @@ RESULTS = ROOT / "benchmarks" / "results" / "speed_targets.json"
 logger = logging.getLogger("speed_targets")
 
 
-def run_mooring_fmu(path: Path, motion: Motion, duration: float) -> dict:
-    """The mooring FMU through fmpy, one vectorised set / get per step (as the project's master)."""
+def run_mooring_fmu(path: Path, motion: Motion, duration: float, threads: int = 1) -> dict:
+    """The mooring FMU through fmpy, one vectorised set / get per step (as the project's master),
+    its lines on ``threads`` threads."""
     from fmpy import extract, read_model_description
     from fmpy.fmi2 import FMU2Slave, fmi2Real, fmi2ValueReference
 
@@ -67,6 +69,10 @@ def run_mooring_fmu(path: Path, motion: Motion, duration: float) -> dict:
     fmu.instantiate()
     fmu.setupExperiment(startTime=0.0)
     fmu.enterInitializationMode()
+    if "threads" in vr:
+        fmu.setInteger([vr["threads"]], [threads])
+    elif threads != 1:
+        raise RuntimeError(f"{path} has no threads parameter")
     fmu.exitInitializationMode()
     x0 = MooringModel(read_moordyn(DDMS)).file_positions()
     vr_in = np.array([vr[f"fairlead_{k}_{c}"] for k in range(1, 13) for c in "xyz"]
@@ -91,12 +97,11 @@ def run_mooring_fmu(path: Path, motion: Motion, duration: float) -> dict:
 
 
 def cold_run(duration: float, out: Path, threads: int) -> float:
-    """Wall time of ``python -m orchestrator run`` in a fresh process with ``threads`` numba threads [s]."""
+    """Wall time of ``python -m orchestrator run --threads N`` in a fresh process [s]."""
     cmd = [sys.executable, "-m", "orchestrator", "run", "--duration", f"{duration:g}", "--out", str(out),
-           "--fmu-dir", str(ROOT / "build" / "fmus")]
+           "--fmu-dir", str(ROOT / "build" / "fmus"), "--threads", str(threads)]
     wall = time.perf_counter()
-    proc = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True,
-                          env=dict(os.environ, NUMBA_NUM_THREADS=str(threads)))
+    proc = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True)
     wall = time.perf_counter() - wall
     if proc.returncode != 0:
         raise RuntimeError(f"{' '.join(cmd)} failed ({proc.returncode}): {proc.stderr[-2000:]}")
@@ -114,27 +119,25 @@ def main() -> None:
     parser.add_argument("--coupled-duration", type=float, default=1800.0)
     parser.add_argument("--moordyn-duration", type=float, default=600.0,
                         help="simulated time of MoorDyn called every 0.2 s for (2), scaled to --coupled-duration")
-    parser.add_argument("--threads", default="2", help="numba thread counts to measure, e.g. 1,2")
+    parser.add_argument("--threads", default="1,2", help="thread counts of the mooring lines to measure, e.g. 1,2")
     parser.add_argument("--json", type=Path, default=RESULTS)
     args = parser.parse_args()
     logging.basicConfig(level=logging.INFO, format="%(message)s")
     logging.getLogger("fmus").setLevel(logging.WARNING)
     motion = Motion()
     result: dict = {"load_average_start": os.getloadavg()}
-    import numba
-
     import build_fmus
 
     threads = [int(n) for n in args.threads.split(",")]
     d = args.mooring_duration
     with tempfile.TemporaryDirectory() as tmp:
         path = build_fmus.build("mooring", Path(tmp) / "mooring.fmu")
-        run_mooring_fmu(path, motion, 20.0)  # load the kernel cache once
         for n in threads:
-            numba.set_num_threads(n)  # the FMU runs its kernels on this thread's team
+            run_mooring_fmu(path, motion, 20.0, n)  # load the kernel cache once
+        for n in threads:
             fmu_w, md_w, ratios, ratios_cpu = [], [], [], []
             for _ in range(args.repeat):
-                fmu = run_mooring_fmu(path, motion, d)
+                fmu = run_mooring_fmu(path, motion, d, n)
                 md = run_moordyn(motion, d, DTM)
                 fmu_w.append(fmu["wall"])
                 md_w.append(md["wall"])
