@@ -152,7 +152,7 @@ def phases_worker(fmu_dir: Path, out: Path) -> None:
     timers.wrap(run._Run, "_publish", "master: results file created")
     timers.wrap(run._Run, "_step_loop", "master: the step")
     timers.wrap(run._Run, "_close", "master: results closed, FMUs freed")
-    timers.wrap(recorder, "build_image", "NetCDF image built (h5netcdf)")
+    timers.wrap(recorder, "build_image", "NetCDF image built")
     timers.wrap(slave.Slave, "__init__", lambda self, path, name, *a, **k: f"{name}: fmi2Instantiate")
     timers.wrap(slave.Slave, "get", lambda self, vrs: f"{self.name}: outputs read in initialisation mode", once=True)
     timers.wrap(slave.Slave, "exit_initialization", lambda self: f"{self.name}: fmi2ExitInitializationMode")

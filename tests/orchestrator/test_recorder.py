@@ -78,6 +78,59 @@ def test_resume_keeps_the_first_rows_and_records_the_rest(tmp_path):
         assert a.attrs["resumed_at"] == "120"
 
 
+def _h5netcdf_image(channels, attributes, rows, data):
+    """The results file as h5netcdf writes it (the reference for the layout of :func:`build_image`)."""
+    import uuid
+
+    import h5netcdf
+
+    h5 = h5py.File(f"reference-{uuid.uuid4().hex}.nc", "w", driver="core", backing_store=False, track_order=True)
+    with h5netcdf.File(h5, "w") as nc:
+        nc.dimensions = {"time": rows}
+        for name, (unit, description) in {"time": ("s", "simulated time"), **channels}.items():
+            values = np.full(rows, np.nan)
+            if name in data:
+                values[: len(data[name])] = data[name]
+            var = nc.create_variable(name, ("time",), "<f8", data=values)
+            var.attrs["units"] = unit
+            var.attrs["long_name"] = description
+        for key, value in attributes.items():
+            nc.attrs[key] = int(value) if isinstance(value, bool) else value
+    h5.flush()
+    image = h5.id.get_file_image()
+    h5.close()
+    return image
+
+
+def _layout(image):
+    """Everything a reader sees in a results file image but the library versions in _NCProperties."""
+    import io
+
+    with h5py.File(io.BytesIO(image), "r") as f:
+        seen = {"/": sorted((k, repr(f.attrs[k]), str(f.attrs.get_id(k).dtype), f.attrs.get_id(k).shape)
+                            for k in f.attrs if k != "_NCProperties"), "order": list(f)}
+        for name, d in f.items():
+            attrs = sorted((k, str(d.attrs.get_id(k).dtype), d.attrs.get_id(k).shape,
+                            None if k.endswith("_LIST") else repr(d.attrs[k])) for k in d.attrs)
+            dims = [f[r].name for r in d.attrs["DIMENSION_LIST"][0]] if "DIMENSION_LIST" in d.attrs else None
+            refs = sorted(f[r[0]].name for r in d.attrs["REFERENCE_LIST"]) if "REFERENCE_LIST" in d.attrs else None
+            seen[name] = (d.shape, d.maxshape, str(d.dtype), d.chunks, d.fillvalue,
+                          d.id.get_create_plist().get_layout(), attrs, dims, refs, d[()].tobytes())
+    return seen
+
+
+@pytest.mark.parametrize("rows", [0, 1, 9])
+def test_results_image_has_the_layout_h5netcdf_writes(rows):
+    from orchestrator.recorder import build_image
+
+    channels = {f"tension_{k}": ("N", f"mooring: tension {k}") for k in range(1, 6)} | CHANNELS
+    attributes = {"case": "gom", "seed": 3, "dt": 0.2, "completed": False, "note": "rows"}
+    data = {"time": 0.2 * np.arange(min(rows, 4)), "surge": np.ones(min(rows, 2))}
+    image, offsets = build_image(channels, attributes, rows, data)
+    assert _layout(image) == _layout(_h5netcdf_image(channels, attributes, rows, data))
+    assert sorted(offsets) == (sorted(["time", *channels]) if rows else [])
+
+
 def test_atomic_write_leaves_nothing_on_failure(tmp_path):
     target = tmp_path / "config.json"
     write_atomic(target, [b"old"])
