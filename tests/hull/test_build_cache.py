@@ -20,9 +20,14 @@ def test_cached_build_is_identical(tmp_path, monkeypatch):
     fresh = HullModel(db, config, params, dt=0.25)
     monkeypatch.setenv(derived_cache.SWITCH, "1")
     models = [HullModel(db, config, params, dt=0.25) for _ in range(2)]  # a miss (writes), then a hit
-    assert len(list((tmp_path / derived_cache.SUBDIR).glob("*.npz"))) == 3  # two tap groups, radiation
+    # two tap groups, the bank's row basis, radiation
+    assert len(list((tmp_path / derived_cache.SUBDIR).glob("*.npz"))) == 4
     for model in models:
         assert np.array_equal(model.filters.taps, fresh.filters.taps)
+        for name in ("basis", "coeffs", "lowrank_rows", "full_taps", "full_rows"):
+            a, b = getattr(model.filters.bank, name), getattr(fresh.filters.bank, name)
+            assert a.dtype == b.dtype and a.flags.c_contiguous and np.array_equal(a, b), name
+        assert model.filters.basis_residual == fresh.filters.basis_residual
         for name in ("kernels", "stage", "pairs"):
             a, b = getattr(model.radiation, name), getattr(fresh.radiation, name)
             assert a.dtype == b.dtype and np.array_equal(a, b), name

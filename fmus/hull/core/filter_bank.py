@@ -36,6 +36,8 @@ LOG = logging.getLogger(__name__)
 
 #: The modules whose code computes the FIR taps (their source is part of the cache key).
 TAP_SOURCES = ("fmus.hull.core.wave_filters", "fmus.common.wave_filters")
+#: The module whose code computes the bank's row basis.
+BASIS_SOURCES = ("fmus.hull.core.fir_kernels",)
 #: Largest residual norm of a filter row left out of the bank's row basis, relative to the row's
 #: norm: round-off (docs/hull_model.md, "Wave filter bank through a row basis").
 ROW_TOLERANCE = 1e-12
@@ -199,7 +201,7 @@ class WaveFilterBank:
         self.basis_residual = 0.0
         if linear.size:
             rows = self._flat[linear]
-            q, c, worst = row_basis(rows, ROW_TOLERANCE, min(rows.shape))
+            q, c, worst = self._row_basis(rows)
             if q.shape[0] * (self.n_buf + linear.size) < COMPRESSION_GAIN * linear.size * self.n_buf:
                 basis, coeffs, self.basis_residual = q, c, float(worst)
             else:
@@ -215,6 +217,19 @@ class WaveFilterBank:
                  100.0 * (basis.shape[0] * (self.n_buf + lowrank.size) + others.size * self.n_buf)
                  / (self._flat.shape[0] * self.n_buf))
         return bank
+
+    @staticmethod
+    def _row_basis(rows: np.ndarray) -> tuple[np.ndarray, np.ndarray, float]:
+        """:func:`row_basis` of ``rows``, kept in the derived-array cache (0.1 s for the DDMS hull's
+        594 rows, at every start otherwise; a pure function of the rows and of its code)."""
+        inputs = {"rows": rows, "tolerance": ROW_TOLERANCE, "max_rank": min(rows.shape)}
+
+        def build() -> dict[str, np.ndarray]:
+            q, c, worst = row_basis(rows, ROW_TOLERANCE, min(rows.shape))
+            return {"basis": q, "coeffs": c, "worst": np.array(worst)}
+
+        out = cached_arrays("hull-row-basis", inputs, build, ("basis", "coeffs", "worst"), BASIS_SOURCES)
+        return out["basis"], out["coeffs"], float(out["worst"])
 
     def applied_taps(self) -> np.ndarray:
         """The taps the bank applies (the design's within ``ROW_TOLERANCE`` per row), shape (n_s, n_rows, n_buf)."""
