@@ -81,7 +81,7 @@ def build_image(channels: dict[str, tuple[str, str]], attributes: dict, rows: in
     try:
         described = {TIME: ("s", "simulated time"), **channels}
         datasets = []
-        for dimid, (name, (unit, description)) in enumerate(described.items()):
+        for k, (name, (unit, description)) in enumerate(described.items()):
             values = np.full(rows, np.nan)
             given = data.get(name)
             if given is not None:
@@ -90,7 +90,7 @@ def build_image(channels: dict[str, tuple[str, str]], attributes: dict, rows: in
             # chunked dimension, as netCDF makes a dimension of length 0
             layout = {"maxshape": (None,), "chunks": (1024,)} if rows == 0 else {}
             var = h5.create_dataset(name, data=values, dtype="<f8", track_order=True, **layout)
-            if dimid == 0:
+            if k == 0:  # time: the dimension scale, netCDF dimension 0
                 var.attrs["_Netcdf4Dimid"] = np.int32(0)
                 var.make_scale(TIME)
             var.attrs["_Netcdf4Coordinates"] = np.zeros(1, dtype=np.int32)
