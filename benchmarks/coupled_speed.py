@@ -46,7 +46,8 @@ def run_cores(duration: float, timing: dict | None = None, threads: int = 1) -> 
     """The coupled system with the cores called directly (mirrors the adapters and the master).
 
     Returns the wall time (set-up included) and the surge record; ``timing`` (optional) gets
-    ``setup_s``, the wall time before the first step; ``threads``: the mooring lines' threads.
+    ``setup_s``, the wall time before the first step, and ``loop_cpu_s`` / ``loop_wall_s``, the CPU
+    and wall time of the step loop; ``threads``: the mooring lines' threads.
     """
     from fmus.common.current import CurrentProfile
     from fmus.hull.core.config import DEFAULT_HULL_FILE, load_hull_config
@@ -65,8 +66,9 @@ def run_cores(duration: float, timing: dict | None = None, threads: int = 1) -> 
     config = load_hull_config(DEFAULT_HULL_FILE)
     hull = HullModel(load_database(config.database_path), config, HullParameters(eta_preview_at_step_end=True), dt=DT)
     system = read_moordyn(DEFAULT_CONFIG)
-    mooring = MooringModel(system, dt_max=DT, threads=threads)  # the DDMS mooring FMU's defaults: dt_max 0.2 s,
-    # kinematics on
+    # the DDMS mooring FMU's defaults: dt_max 0.2 s, kinematics on (threads passed only when asked for:
+    # benchmarks/fmi_overhead.py --base runs this loop on revisions whose model has no threads)
+    mooring = MooringModel(system, dt_max=DT, **({"threads": threads} if threads != 1 else {}))
     mooring.use_wave_kinematics(WaveKinematicsParameters(
         heading=0.0, preview_time=60.0, band=DEFAULT_BAND, inputs_at_step_end=True,
         ramp_time=system.environment.wave_ramp_time))
@@ -83,6 +85,7 @@ def run_cores(duration: float, timing: dict | None = None, threads: int = 1) -> 
     surge = np.empty(n)
     if timing is not None:
         timing["setup_s"] = time.perf_counter() - wall
+    loop_cpu, loop_wall = time.process_time(), time.perf_counter()
     for k in range(n):
         t = k * DT
         w = waves.outputs(t + DT, record)
@@ -99,6 +102,9 @@ def run_cores(duration: float, timing: dict | None = None, threads: int = 1) -> 
         p0, v0 = p1, v1
         forces = mooring.outputs(m_state).fairlead_force
         surge[k] = h_out.position[0]
+    if timing is not None:
+        timing["loop_cpu_s"] = time.process_time() - loop_cpu
+        timing["loop_wall_s"] = time.perf_counter() - loop_wall
     return time.perf_counter() - wall, surge
 
 

@@ -97,51 +97,11 @@ def run_fmus(duration: float, out: Path) -> dict:
 def run_cores(duration: float) -> dict:
     """The coupled system with the cores called directly (benchmarks/coupled_speed.py's loop: the
     adapters' and the master's work without FMI); CPU and wall time of the step loop [s]."""
-    from fmus.common.current import CurrentProfile
-    from fmus.hull.core.config import DEFAULT_HULL_FILE, load_hull_config
-    from fmus.hull.core.io import load_database
-    from fmus.hull.core.model import HullInputs, HullModel
-    from fmus.hull.core.parameters import HullParameters
-    from fmus.mooring.core.io import read_moordyn
-    from fmus.mooring.core.model import MooringModel
-    from fmus.mooring.core.wave_kinematics import WaveKinematicsParameters
-    from fmus.mooring.fmu import DEFAULT_BAND, DEFAULT_CONFIG
-    from fmus.waves.core.model import WaveModel, WaveParameters
+    from coupled_speed import run_cores as coupled_cores
 
-    waves = WaveModel(WaveParameters(Hs=3.96, Tp=9.0, gamma=2.0, seed=1, wave_groups=True, GFH=0.7, GLF=17.5))
-    record = waves.init(0.0, duration)
-    config = load_hull_config(DEFAULT_HULL_FILE)
-    hull = HullModel(load_database(config.database_path), config, HullParameters(eta_preview_at_step_end=True), dt=DT)
-    system = read_moordyn(DEFAULT_CONFIG)
-    mooring = MooringModel(system, dt_max=DT)
-    mooring.use_wave_kinematics(WaveKinematicsParameters(
-        heading=0.0, preview_time=60.0, band=DEFAULT_BAND, inputs_at_step_end=True,
-        ramp_time=system.environment.wave_ramp_time))
-    w0 = waves.outputs(0.0, record)
-    p0, v0 = config.fairleads.copy(), np.zeros_like(config.fairleads)
-    m_state = mooring.init(p0, current=CurrentProfile.from_padded(w0.current_depths, w0.current_speeds),
-                           eta_preview=w0.eta_preview)
-    forces = mooring.outputs(m_state).fairlead_force
-    h_state = hull.init(forces, eta_preview=w0.eta_preview)
-    previous_forces, current, current_key = None, None, None
-    n = int(round(duration / DT))
-    cpu, wall = time.process_time(), time.perf_counter()
-    for k in range(n):
-        t = k * DT
-        w = waves.outputs(t + DT, record)
-        sent = forces if previous_forces is None else 1.5 * forces - 0.5 * previous_forces
-        previous_forces = forces
-        h_state = hull.step(t, DT, HullInputs(eta_preview=w.eta_preview, current_depths=w.current_depths,
-                                              current_speeds=w.current_speeds, fairlead_forces=sent), h_state)
-        h_out = hull.outputs(h_state)
-        key = (w.current_depths.tobytes(), w.current_speeds.tobytes())
-        if key != current_key:
-            current, current_key = CurrentProfile.from_padded(w.current_depths, w.current_speeds), key
-        p1, v1 = h_out.fairlead_positions, h_out.fairlead_velocities
-        m_state = mooring.step(t, DT, p0, v0, p1, v1, current, m_state, eta_preview=w.eta_preview)
-        p0, v0 = p1, v1
-        forces = mooring.outputs(m_state).fairlead_force
-    return {"loop": {"cpu_s": time.process_time() - cpu, "wall_s": time.perf_counter() - wall}}
+    timing: dict = {}
+    coupled_cores(duration, timing)
+    return {"loop": {"cpu_s": timing["loop_cpu_s"], "wall_s": timing["loop_wall_s"]}}
 
 
 def measure(duration: float, inner: int = 3) -> dict:
