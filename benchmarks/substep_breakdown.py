@@ -4,8 +4,7 @@
     python benchmarks/substep_breakdown.py [--steps 350] [--repeat 300]
 
 The 12-line DDMS system (the mooring FMU's defaults, wave kinematics on) follows the prescribed
-surge/heave motion of benchmarks/mooring_vs_moordyn.py for ``--steps`` 0.2-s steps
-the
+surge/heave motion of benchmarks/mooring_vs_moordyn.py for ``--steps`` 0.2-s steps; the
 arguments of the last step's ``advance_and_measure`` are kept, and one sub-step of each of the 12
 lines is then run ``--repeat`` times from that state by a copy of ``substep.newton_substep`` with
 ``clock_gettime`` between its pieces (called through ctypes from the compiled code, ~30 ns per

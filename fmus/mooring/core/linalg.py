@@ -196,8 +196,7 @@ def factor_block_tridiagonal(diag: np.ndarray, upper: np.ndarray, lower: np.ndar
                              work: np.ndarray) -> bool:
     """Block LU of the first ``m`` blocks in place, for several solves (:func:`solve_factored`).
 
-    ``diag[k]`` becomes the inverse of pivot k, ``lower[k]`` the multiplier L_k P_k^{-1}
-    ``upper``
+    ``diag[k]`` becomes the inverse of pivot k, ``lower[k]`` the multiplier L_k P_k^{-1}; ``upper``
     is unchanged. Returns False if a pivot is singular.
     """
     for k in range(m):
