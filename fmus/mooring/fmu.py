@@ -110,6 +110,10 @@ def make_variables(positions: list[list[float]], anchored: list[bool], lines: li
                  "groups of about equal size; the results are the same bits for any number; 1: the calling thread "
                  "only)",
                  1),
+        Variable("newton_check_skip", "parameter", float, None,
+                 "A line's Newton convergence check is skipped when the correction it would find is predicted below "
+                 "this fraction of the Newton tolerance (10 um) from the line's convergence at its earlier checks, "
+                 "0 to 1 (0: every check made, the results of versions before 2026-12-22)", 0.5),
     ]
     for k in range(1, n + 1):
         for c, start in zip(_XYZ, positions[k - 1], strict=True):
@@ -241,9 +245,10 @@ class DdmsMooring(DdmsSlave):
         the one set when this last runs.
         """
         io = self.io
-        key = (self._config_file(), io["dt_max"], io["integrator"], io["rho_inf"], io["newmark_gamma"])
+        key = (self._config_file(), io["dt_max"], io["integrator"], io["rho_inf"], io["newmark_gamma"],
+               io["newton_check_skip"])
         if key != self._model_key:
-            path, dt_max, integrator, rho_inf, gamma = key
+            path, dt_max, integrator, rho_inf, gamma, check_skip = key
             system = read_moordyn(path)
             if len(system.coupled_points) != self.n:
                 raise ParameterError("config_file", str(system.source),
@@ -254,7 +259,8 @@ class DdmsMooring(DdmsSlave):
                                      f"a MoorDyn file with {self._overload.size} lines (this FMU's line_k_overload "
                                      "outputs)", f"it has {len(system.lines)}")
             self.model = MooringModel(system, dt_max=dt_max, integrator=integrator, rho_inf=rho_inf,
-                                      newmark_gamma=gamma, newmark_beta=0.25 * (gamma + 0.5) ** 2)
+                                      newmark_gamma=gamma, newmark_beta=0.25 * (gamma + 0.5) ** 2,
+                                      newton_check_skip=check_skip)
             self._model_key = key
         if io["threads"] != self.model.threads:
             self.model.set_threads(int(io["threads"]))

@@ -185,9 +185,9 @@ def _error(ar, q, lo, hi, x, a, xn, an, h, beta, atol, rtol, ttol):
 
 
 @njit(cache=True)
-def _advance_cluster(ar, q, x, v, a, span, h_next, h_max, h_min, p0, v0, p1, v1, cur_d, cur_s, wg, f0, f1, s0, s1,
-                     kin_t0, ramp_time, fu, fa, zeta, am, af, beta, gamma, lumped, xtol, max_iter, atol, rtol, ttol,
-                     counters, work_arrays, state_work):
+def _advance_cluster(ar, q, x, v, a, span, h_next, rates, skips, h_max, h_min, p0, v0, p1, v1, cur_d, cur_s, wg, f0,
+                     f1, s0, s1, kin_t0, ramp_time, fu, fa, zeta, am, af, beta, gamma, lumped, xtol, max_iter, skip,
+                     atol, rtol, ttol, counters, work_arrays, state_work):
     """Advance cluster ``q`` over the macro step; its counters go to ``counters[q]``.
 
     Writes only the cluster's own rows of the node arrays and of the scratch (the coupled-point
@@ -226,11 +226,15 @@ def _advance_cluster(ar, q, x, v, a, span, h_next, h_max, h_min, p0, v0, p1, v1,
                     xe[i, j] = xn[i, j] + (h - af * h) * vn[i, j]
             node_kinematics(wg, f0, f1, s0, s1, te / span, span, ramp, xe, lo, hi, fu, fa, zeta)
         it[0] = 0
+        # checks are skipped only in sub-steps of full length: where the error control shortens them,
+        # the unchecked chord corrections excited stiff axial modes and it rejected more sub-steps
+        skip_here = skip if h >= h_max * (1.0 - 1e-9) else 0.0
         status = newton_substep(ar, q, lo, hi, x, v, a, xn, vn, an, xe, ve, ae, h, cur_d, cur_s, fu, fa, zeta, am,
-                                af, beta, gamma, lumped, xtol, max_iter, own_work, it)
+                                af, beta, gamma, lumped, xtol, max_iter, skip_here, rates, skips, own_work, it)
         counters[q, 0] += it[0]
         if status != STATUS_OK:
             counters[q, 3] += 1
+            rates[q] = 0.0  # measure the convergence again before skipping a check
             _copy_rows(lo, hi, xn, vn, an, x, v, a)  # back to the start of the sub-step
             if h <= h_min * (1.0 + 1e-9):
                 h_next[q] = h
@@ -240,6 +244,7 @@ def _advance_cluster(ar, q, x, v, a, span, h_next, h_max, h_min, p0, v0, p1, v1,
         err = _error(ar, q, lo, hi, x, a, xn, an, h, beta, atol, rtol, ttol)
         if err > 1.0 and h > h_min * (1.0 + 1e-9):
             counters[q, 2] += 1
+            rates[q] = 0.0
             _copy_rows(lo, hi, xn, vn, an, x, v, a)  # back to the start of the sub-step
             h = max(h * max(0.2, 0.9 * err ** (-1.0 / 3.0)), h_min)
             continue
@@ -252,9 +257,9 @@ def _advance_cluster(ar, q, x, v, a, span, h_next, h_max, h_min, p0, v0, p1, v1,
 
 
 @njit(cache=True, nogil=True, parallel=False)
-def advance_clusters(q_lo, q_hi, ar, x, v, a, span, h_next, h_max, h_min, p0, v0, p1, v1, cur_d, cur_s, wg, f0, f1,
-                     s0, s1, kin_t0, ramp_time, fu, fa, zeta, am, af, beta, gamma, lumped, xtol, max_iter, atol, rtol,
-                     ttol, work_arrays, state_work, status, where, per_cluster):
+def advance_clusters(q_lo, q_hi, ar, x, v, a, span, h_next, rates, skips, h_max, h_min, p0, v0, p1, v1, cur_d, cur_s,
+                     wg, f0, f1, s0, s1, kin_t0, ramp_time, fu, fa, zeta, am, af, beta, gamma, lumped, xtol, max_iter,
+                     skip, atol, rtol, ttol, work_arrays, state_work, status, where, per_cluster):
     """Advance clusters ``q_lo .. q_hi - 1`` over the macro step (the arguments of :func:`advance`).
 
     Their outcome goes to their rows of ``status`` (int64), ``where`` (the time of a failure [s])
@@ -263,9 +268,10 @@ def advance_clusters(q_lo, q_hi, ar, x, v, a, span, h_next, h_max, h_min, p0, v0
     released).
     """
     for q in prange(q_lo, q_hi):
-        st, tau = _advance_cluster(ar, q, x, v, a, span, h_next, h_max, h_min, p0, v0, p1, v1, cur_d, cur_s, wg, f0,
-                                   f1, s0, s1, kin_t0, ramp_time, fu, fa, zeta, am, af, beta, gamma, lumped, xtol,
-                                   max_iter, atol, rtol, ttol, per_cluster, work_arrays, state_work)
+        st, tau = _advance_cluster(ar, q, x, v, a, span, h_next, rates, skips, h_max, h_min, p0, v0, p1, v1, cur_d,
+                                   cur_s, wg, f0, f1, s0, s1, kin_t0, ramp_time, fu, fa, zeta, am, af, beta, gamma,
+                                   lumped, xtol, max_iter, skip, atol, rtol, ttol, per_cluster, work_arrays,
+                                   state_work)
         status[q] = st
         where[q] = tau
 
@@ -305,9 +311,9 @@ def cluster_outcomes(n_clusters: int) -> tuple[np.ndarray, np.ndarray, np.ndarra
 
 
 @njit(cache=True, nogil=True)
-def advance(ar, x, v, a, span, h_next, h_max, h_min, p0, v0, p1, v1, cur_d, cur_s, wg, f0, f1, s0, s1,
-            kin_t0, ramp_time, fu, fa, zeta, am, af, beta, gamma, lumped, xtol, max_iter, atol, rtol, ttol, counters,
-            work_arrays, state_work):
+def advance(ar, x, v, a, span, h_next, rates, skips, h_max, h_min, p0, v0, p1, v1, cur_d, cur_s, wg, f0, f1, s0, s1,
+            kin_t0, ramp_time, fu, fa, zeta, am, af, beta, gamma, lumped, xtol, max_iter, skip, atol, rtol, ttol,
+            counters, work_arrays, state_work):
     """Advance all clusters over one macro step of length ``span``, in turn, in this thread.
 
     The clusters are independent over a macro step (the coupled points' motion is given): each
@@ -325,6 +331,9 @@ def advance(ar, x, v, a, span, h_next, h_max, h_min, p0, v0, p1, v1, cur_d, cur_
         Macro step [s].
     h_next : ndarray, shape (n_clusters,)
         Sub-step to try first per cluster [s]; updated with the suggestion for the next step.
+    rates, skips : ndarray, shape (n_clusters,) (float, int64)
+        Per cluster, the convergence constant of its last convergence check [1/m] (0: none yet)
+        and the checks skipped since (:mod:`fmus.mooring.core.substep`); updated.
     h_max, h_min : float
         Largest and smallest sub-step [s].
     p0, v0, p1, v1 : ndarray, shape (n_coupled, 3)
@@ -346,6 +355,9 @@ def advance(ar, x, v, a, span, h_next, h_max, h_min, p0, v0, p1, v1, cur_d, cur_
         Newton convergence: largest position correction [m].
     max_iter : int
         Newton iterations per sub-step.
+    skip : float
+        A convergence check is skipped when the chord correction it would find is predicted below
+        ``skip`` xtol (0: every check is made).
     atol, rtol : float
         Error control: absolute [m] and relative tolerance of the local position error.
     ttol : float
@@ -368,9 +380,9 @@ def advance(ar, x, v, a, span, h_next, h_max, h_min, p0, v0, p1, v1, cur_d, cur_
     status = np.zeros(n_clusters, dtype=np.int64)
     where = np.zeros(n_clusters)
     per_cluster = np.zeros((n_clusters, 4), dtype=np.int64)
-    advance_clusters(0, n_clusters, ar, x, v, a, span, h_next, h_max, h_min, p0, v0, p1, v1, cur_d, cur_s, wg, f0, f1,
-                     s0, s1, kin_t0, ramp_time, fu, fa, zeta, am, af, beta, gamma, lumped, xtol, max_iter, atol, rtol,
-                     ttol, work_arrays, state_work, status, where, per_cluster)
+    advance_clusters(0, n_clusters, ar, x, v, a, span, h_next, rates, skips, h_max, h_min, p0, v0, p1, v1, cur_d, cur_s,
+                     wg, f0, f1, s0, s1, kin_t0, ramp_time, fu, fa, zeta, am, af, beta, gamma, lumped, xtol, max_iter,
+                     skip, atol, rtol, ttol, work_arrays, state_work, status, where, per_cluster)
     return finish_advance(ar, x, span, wg, f0, f1, s0, s1, kin_t0, ramp_time, fu, fa, zeta, counters, status, where,
                           per_cluster)
 

@@ -21,9 +21,9 @@ from fmus.mooring.core.limits import line_extremes
 
 
 @njit(cache=True, nogil=True)
-def advance_and_measure(ar, x, v, a, span, h_next, h_max, h_min, p0, v0, p1, v1, cur_d, cur_s, wg, f0, f1, s0, s1,
-                        kin_t0, ramp_time, fu, fa, zeta, am, af, beta, gamma, lumped, xtol, max_iter, atol, rtol,
-                        ttol, counters, work_arrays, state_work, extremes, ends):
+def advance_and_measure(ar, x, v, a, span, h_next, rates, skips, h_max, h_min, p0, v0, p1, v1, cur_d, cur_s, wg, f0,
+                        f1, s0, s1, kin_t0, ramp_time, fu, fa, zeta, am, af, beta, gamma, lumped, xtol, max_iter, skip,
+                        atol, rtol, ttol, counters, work_arrays, state_work, extremes, ends):
     """:func:`fmus.mooring.core.integrator.advance`, then on success the line extremes and end reactions.
 
     Parameters
@@ -44,9 +44,9 @@ def advance_and_measure(ar, x, v, a, span, h_next, h_max, h_min, p0, v0, p1, v1,
     over : bool
         Whether any line is beyond a limit at the end of the step (False if the step failed).
     """
-    status, cluster, tau = advance(ar, x, v, a, span, h_next, h_max, h_min, p0, v0, p1, v1, cur_d, cur_s, wg, f0,
-                                   f1, s0, s1, kin_t0, ramp_time, fu, fa, zeta, am, af, beta, gamma, lumped, xtol,
-                                   max_iter, atol, rtol, ttol, counters, work_arrays, state_work)
+    status, cluster, tau = advance(ar, x, v, a, span, h_next, rates, skips, h_max, h_min, p0, v0, p1, v1, cur_d, cur_s,
+                                   wg, f0, f1, s0, s1, kin_t0, ramp_time, fu, fa, zeta, am, af, beta, gamma, lumped,
+                                   xtol, max_iter, skip, atol, rtol, ttol, counters, work_arrays, state_work)
     if status != STATUS_OK:
         return status, cluster, tau, False
     s_ratio, s_elem, t_ratio, t_elem, strain, force = extremes
@@ -56,9 +56,9 @@ def advance_and_measure(ar, x, v, a, span, h_next, h_max, h_min, p0, v0, p1, v1,
 
 
 @njit(cache=True, nogil=True)
-def advance_part(q_lo, q_hi, ar, x, v, a, span, h_next, h_max, h_min, p0, v0, p1, v1, cur_d, cur_s, wg, f0, f1, s0,
-                 s1, kin_t0, ramp_time, fu, fa, zeta, am, af, beta, gamma, lumped, xtol, max_iter, atol, rtol, ttol,
-                 work_arrays, state_work, status, where, per_cluster, extremes, ends, over, part):
+def advance_part(q_lo, q_hi, ar, x, v, a, span, h_next, rates, skips, h_max, h_min, p0, v0, p1, v1, cur_d, cur_s, wg,
+                 f0, f1, s0, s1, kin_t0, ramp_time, fu, fa, zeta, am, af, beta, gamma, lumped, xtol, max_iter, skip,
+                 atol, rtol, ttol, work_arrays, state_work, status, where, per_cluster, extremes, ends, over, part):
     """Clusters q_lo .. q_hi - 1 of :func:`advance_and_measure`, on any thread (the GIL is released).
 
     Advances them (``integrator.advance_clusters``: their outcomes into ``status``, ``where``,
@@ -66,18 +66,18 @@ def advance_part(q_lo, q_hi, ar, x, v, a, span, h_next, h_max, h_min, p0, v0, p1
     end of the step, their lines' extremes (``over[part]``: any beyond a limit) and their chains'
     end reactions. The caller discards the measures if any cluster failed.
     """
-    advance_clusters(q_lo, q_hi, ar, x, v, a, span, h_next, h_max, h_min, p0, v0, p1, v1, cur_d, cur_s, wg, f0, f1,
-                     s0, s1, kin_t0, ramp_time, fu, fa, zeta, am, af, beta, gamma, lumped, xtol, max_iter, atol, rtol,
-                     ttol, work_arrays, state_work, status, where, per_cluster)
+    advance_clusters(q_lo, q_hi, ar, x, v, a, span, h_next, rates, skips, h_max, h_min, p0, v0, p1, v1, cur_d, cur_s,
+                     wg, f0, f1, s0, s1, kin_t0, ramp_time, fu, fa, zeta, am, af, beta, gamma, lumped, xtol, max_iter,
+                     skip, atol, rtol, ttol, work_arrays, state_work, status, where, per_cluster)
     end_kinematics(ar, q_lo, q_hi, x, span, wg, f0, f1, s0, s1, kin_t0, ramp_time, fu, fa, zeta)
     s_ratio, s_elem, t_ratio, t_elem, strain, force = extremes
     over[part] = line_extremes(ar, x, v, s_ratio, s_elem, t_ratio, t_elem, strain, force, q_lo, q_hi)
     end_reactions(ar, x, v, cur_d, cur_s, fu, fa, zeta, ends, q_lo, q_hi)
 
 
-def advance_lines(threads, parts, outcomes, ar, x, v, a, span, h_next, h_max, h_min, p0, v0, p1, v1, cur_d, cur_s, wg,
-                  f0, f1, s0, s1, kin_t0, ramp_time, fu, fa, zeta, am, af, beta, gamma, lumped, xtol, max_iter, atol,
-                  rtol, ttol, counters, work_arrays, state_work, extremes, ends):
+def advance_lines(threads, parts, outcomes, ar, x, v, a, span, h_next, rates, skips, h_max, h_min, p0, v0, p1, v1,
+                  cur_d, cur_s, wg, f0, f1, s0, s1, kin_t0, ramp_time, fu, fa, zeta, am, af, beta, gamma, lumped, xtol,
+                  max_iter, skip, atol, rtol, ttol, counters, work_arrays, state_work, extremes, ends):
     """:func:`advance_and_measure` with the clusters in ``parts`` on the threads of ``threads``.
 
     Parameters
@@ -99,15 +99,16 @@ def advance_lines(threads, parts, outcomes, ar, x, v, a, span, h_next, h_max, h_
     clusters (integers), the lowest-numbered failing cluster.
     """
     if len(parts) == 1:
-        return advance_and_measure(ar, x, v, a, span, h_next, h_max, h_min, p0, v0, p1, v1, cur_d, cur_s, wg, f0, f1,
-                                   s0, s1, kin_t0, ramp_time, fu, fa, zeta, am, af, beta, gamma, lumped, xtol,
-                                   max_iter, atol, rtol, ttol, counters, work_arrays, state_work, extremes, ends)
+        return advance_and_measure(ar, x, v, a, span, h_next, rates, skips, h_max, h_min, p0, v0, p1, v1, cur_d, cur_s,
+                                   wg, f0, f1, s0, s1, kin_t0, ramp_time, fu, fa, zeta, am, af, beta, gamma, lumped,
+                                   xtol, max_iter, skip, atol, rtol, ttol, counters, work_arrays, state_work, extremes,
+                                   ends)
     status, where, per_cluster = outcomes
     per_cluster[:] = 0  # the clusters add their counts of this step
     over = np.zeros(len(parts), dtype=np.bool_)
-    common = (ar, x, v, a, span, h_next, h_max, h_min, p0, v0, p1, v1, cur_d, cur_s, wg, f0, f1, s0, s1, kin_t0,
-              ramp_time, fu, fa, zeta, am, af, beta, gamma, lumped, xtol, max_iter, atol, rtol, ttol, work_arrays,
-              state_work, status, where, per_cluster, extremes, ends, over)
+    common = (ar, x, v, a, span, h_next, rates, skips, h_max, h_min, p0, v0, p1, v1, cur_d, cur_s, wg, f0, f1, s0, s1,
+              kin_t0, ramp_time, fu, fa, zeta, am, af, beta, gamma, lumped, xtol, max_iter, skip, atol, rtol, ttol,
+              work_arrays, state_work, status, where, per_cluster, extremes, ends, over)
     threads.run([partial(advance_part, first, stop, *common, k) for k, (first, stop) in enumerate(parts)])
     counters += per_cluster.sum(axis=0)
     failed = np.flatnonzero(status)

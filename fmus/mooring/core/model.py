@@ -91,6 +91,10 @@ class MooringModel:
         Newton converges quadratically).
     max_iter : int
         Newton iterations per sub-step before the sub-step is halved.
+    newton_check_skip : float
+        A Newton convergence check (a residual and a chord solve) is skipped when the correction
+        it would find is predicted below newton_check_skip * xtol from the cluster's convergence at
+        its earlier checks (:mod:`fmus.mooring.core.substep`); 0 to 1, 0: every check made.
     max_halvings : int
         Smallest sub-step: dt_max / 2**max_halvings.
     error_atol, error_rtol : float
@@ -111,8 +115,8 @@ class MooringModel:
 
     def __init__(self, system: MooringSystem, *, dt_max: float = 0.1, mass: str = "lumped",
                  integrator: str = "generalized-alpha", rho_inf: float = 0.9, newmark_beta: float = 0.25,
-                 newmark_gamma: float = 0.5, xtol: float = 1e-5, max_iter: int = 30, max_halvings: int = 6,
-                 error_atol: float = 1e-3, error_rtol: float = 0.05, error_ttol: float = 0.01,
+                 newmark_gamma: float = 0.5, xtol: float = 1e-5, max_iter: int = 30, newton_check_skip: float = 0.5,
+                 max_halvings: int = 6, error_atol: float = 1e-3, error_rtol: float = 0.05, error_ttol: float = 0.01,
                  drag: str = "nodes", jump_fraction: float = JUMP_FRACTION, threads: int = 1) -> None:
         require(np.isfinite(dt_max) and dt_max > 0.0, "dt_max", dt_max, "> 0 s")
         require(mass in ("lumped", "consistent"), "mass", mass, "'lumped' or 'consistent'")
@@ -123,6 +127,8 @@ class MooringModel:
                 f"{0.25 * (newmark_gamma + 0.5) ** 2:g} <= beta <= 0.5 (unconditionally stable)")
         require(xtol > 0.0, "xtol", xtol, "> 0 m")
         require(max_iter >= 2, "max_iter", max_iter, ">= 2")
+        require(np.isfinite(newton_check_skip) and 0.0 <= newton_check_skip <= 1.0, "newton_check_skip",
+                newton_check_skip, "0 to 1 (0: every check made)")
         require(max_halvings >= 0, "max_halvings", max_halvings, ">= 0")
         require(error_atol > 0.0, "error_atol", error_atol, "> 0 m (inf: no error control)")
         require(np.isfinite(error_rtol) and error_rtol >= 0.0, "error_rtol", error_rtol, ">= 0")
@@ -144,6 +150,7 @@ class MooringModel:
         self.integrator = integrator
         self.xtol = float(xtol)
         self.max_iter = int(max_iter)
+        self.newton_check_skip = float(newton_check_skip)
         self.h_min = self.dt_max / 2.0**max_halvings
         self.error_atol = float(error_atol)
         self.error_rtol = float(error_rtol) if np.isfinite(error_atol) else 0.0
@@ -349,7 +356,9 @@ class MooringModel:
         state = MooringState(
             time=float(time), positions=x, velocities=zeros, accelerations=zeros.copy(),
             coupled_positions=coupled.copy(), coupled_velocities=np.zeros_like(coupled), current_depths=cur_d,
-            current_speeds=cur_s, substeps=np.full(self.n_clusters, self.dt_max), fluid_velocity=zeros.copy(),
+            current_speeds=cur_s, substeps=np.full(self.n_clusters, self.dt_max),
+            newton_rates=np.zeros(self.n_clusters), newton_skips=np.zeros(self.n_clusters, dtype=np.int64),
+            fluid_velocity=zeros.copy(),
             fluid_acceleration=zeros.copy(), surface=np.zeros(self.n_nodes),
             eta_buffer=np.array([float(eta_preview)]) if self.wave_params is not None else np.zeros(0),
             wave_field=self._no_field[0].copy(), wave_surface=self._no_field[1].copy(), overload=np.zeros(n_lines),
@@ -465,6 +474,8 @@ class MooringModel:
         fa = state.fluid_acceleration.copy()
         zeta = state.surface.copy()
         substeps = state.substeps.copy()
+        rates = state.newton_rates.copy()
+        skips = state.newton_skips.copy()
         field0, surface0 = state.wave_field, state.wave_surface
         if self.wave_params is not None:
             if eta_preview is None or not np.isfinite(eta_preview):
@@ -493,18 +504,20 @@ class MooringModel:
         h_max = min(self.dt_max, float(dt))
         ends = np.empty((len(self.topology.chains), 2, 3))
         status, cluster, tau, any_over = advance_lines(
-            self._threads, self._parts, self._outcomes, self.arrays, x, v, a, float(dt), substeps, h_max,
-            min(self.h_min, h_max), *arrays, cur_d, cur_s, grid, field0, field, surface0, surface, float(t), ramp,
-            fu, fa, zeta, am, af, beta, gamma, self.lumped, self.xtol, self.max_iter, self.error_atol,
-            self.error_rtol, self.error_ttol, self.counters, self._work, self._state_work, self._extreme_buffers, ends)
+            self._threads, self._parts, self._outcomes, self.arrays, x, v, a, float(dt), substeps, rates, skips,
+            h_max, min(self.h_min, h_max), *arrays, cur_d, cur_s, grid, field0, field, surface0, surface, float(t),
+            ramp, fu, fa, zeta, am, af, beta, gamma, self.lumped, self.xtol, self.max_iter, self.newton_check_skip,
+            self.error_atol, self.error_rtol, self.error_ttol, self.counters, self._work, self._state_work,
+            self._extreme_buffers, ends)
         if status != STATUS_OK:
             raise ConvergenceError(f"mooring step failed on line(s) {self.cluster_lines(cluster)}: "
                                    f"{_REASONS[status]} at the smallest sub-step {self.h_min:.3g} s", time=t + tau)
         new = MooringState(
             time=float(t + dt), positions=x, velocities=v, accelerations=a, coupled_positions=arrays[2].copy(),
             coupled_velocities=arrays[3].copy(), current_depths=cur_d, current_speeds=cur_s, substeps=substeps,
-            fluid_velocity=fu, fluid_acceleration=fa, surface=zeta, eta_buffer=buffer, wave_field=field,
-            wave_surface=surface, overload=state.overload.copy(), overload_active=state.overload_active.copy())
+            newton_rates=rates, newton_skips=skips, fluid_velocity=fu, fluid_acceleration=fa, surface=zeta,
+            eta_buffer=buffer, wave_field=field, wave_surface=surface, overload=state.overload.copy(),
+            overload_active=state.overload_active.copy())
         self._ends = (new, ends)  # the end reactions of this state, for outputs()
         return self._check_limits(new, bool(any_over))
 

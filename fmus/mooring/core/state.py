@@ -27,6 +27,11 @@ class MooringState:
         Current profile in effect at ``time`` [m, m/s].
     substeps : ndarray, shape (n_clusters,)
         Sub-step each cluster tries next [s] (error control).
+    newton_rates : ndarray, shape (n_clusters,)
+        Convergence constant C of each cluster's last Newton convergence check [1/m] (the chord
+        correction was C times the square of the correction before it; 0: not measured yet).
+    newton_skips : ndarray, shape (n_clusters,), int64
+        Convergence checks each cluster skipped since (:mod:`fmus.mooring.core.substep`).
     fluid_velocity, fluid_acceleration : ndarray, shape (n_nodes, 3)
         Wave particle velocity [m/s] and acceleration [m/s2] at the nodes at ``time`` (zeros
         without wave kinematics).
@@ -53,6 +58,8 @@ class MooringState:
     current_depths: np.ndarray
     current_speeds: np.ndarray
     substeps: np.ndarray
+    newton_rates: np.ndarray
+    newton_skips: np.ndarray
     fluid_velocity: np.ndarray
     fluid_acceleration: np.ndarray
     surface: np.ndarray

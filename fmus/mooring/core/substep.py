@@ -4,6 +4,15 @@ Used by :mod:`fmus.mooring.core.integrator` (the time stepping and the error con
 iteration assembles the cluster's residual and tangent at the alpha-method state and solves the
 block-tridiagonal system; a correction below ``xtol`` ends it, and after a correction above it the
 new residual is solved with the factors just made (a chord step) as the convergence check.
+
+The check is skipped when it can be predicted (as the Newton iterations of RADAU5 and DASSL stop
+on a convergence rate from earlier steps): Newton converges quadratically on these lines, the
+chord correction c after a correction d being about C d^2 with a constant C that changes slowly
+from step to step (docs/performance.md, item 16). Each cluster keeps the C of its last check
+(``rates``) and the number of checks skipped since (``skips``); after a correction d the check is
+skipped, and the sub-step accepted, when C GROWTH^skips d^2 < ``skip`` xtol and fewer than
+MAX_SKIPS checks were skipped in a row. The accepted state then differs from the checked one by
+the chord correction not taken, estimated below ``skip`` xtol. ``skip`` = 0 checks every time.
 (A modified Newton method reusing the factors of an earlier sub-step was tried and measured slower
 on the DDMS lines: the stiff axial response turning with the line makes an old tangent a poor
 approximation; docs/performance.md.)
@@ -24,6 +33,11 @@ STATUS_NO_CONVERGENCE = 1
 STATUS_SINGULAR = 2
 STATUS_NOT_FINITE = 3
 STATUS_STEP_TOO_SMALL = 4
+
+#: Growth of a cluster's convergence constant C per check skipped (a margin that shrinks the longer
+#: C was not measured), and the most checks skipped in a row.
+GROWTH = 1.25
+MAX_SKIPS = 8
 
 
 @njit(cache=True)
@@ -101,13 +115,14 @@ def _apply(ar, lo, hi, x, dx, scale, bed_top, smoothing, nbuf):
 
 @njit(cache=True)
 def newton_substep(ar, q, lo, hi, x, v, a, xn, vn, an, xe, ve, ae, h, cur_d, cur_s, fu, fa, zeta, am, af, beta, gamma,
-             lumped, xtol, max_iter, work_arrays, iterations):
+                   lumped, xtol, max_iter, skip, rates, skips, work_arrays, iterations):
     """Newton iterations of one sub-step of cluster ``q`` (prescribed nodes already set in x, v, a).
 
     After each Newton correction of a cluster without junctions the new residual is solved with
     the factors already computed (a chord step, no new tangent): if that correction is below
     ``xtol`` it is taken and the sub-step has converged, at the cost of a residual instead of a
-    second tangent and factorisation. Returns the status.
+    second tangent and factorisation. That check is skipped when ``rates[q]`` and ``skips[q]``
+    predict it (module docstring; ``skip`` = 0: never); a check updates them. Returns the status.
     """
     res, diag, upper, lower, dx, ys, ye, work, col, tmp = work_arrays
     node_kind = ar.node_kind
@@ -142,6 +157,11 @@ def newton_substep(ar, q, lo, hi, x, v, a, xn, vn, an, xe, ve, ae, h, cur_d, cur
             return STATUS_OK
         if chord and relax == 1.0:
             _newmark_update(ar, lo, hi, x, v, a, xn, vn, an, h, beta, gamma)
+            done = skips[q]
+            if skip > 0.0 and rates[q] > 0.0 and 0 <= done < MAX_SKIPS:
+                if rates[q] * GROWTH**done * dmax * dmax < skip * xtol:  # the chord correction predicted
+                    skips[q] = done + 1
+                    return STATUS_OK
             _evaluate(ar, q, lo, hi, x, v, a, xn, vn, an, xe, ve, ae, af, am, cur_d, cur_s, fu, fa, zeta, c_mass,
                       c_damp, lumped, False, res, diag, upper, lower)
             chord_solve(ar, q, res, diag, upper, lower, dx)
@@ -150,6 +170,8 @@ def newton_substep(ar, q, lo, hi, x, v, a, xn, vn, an, xe, ve, ae, h, cur_d, cur
                 if node_kind[i] == NODE_FREE:
                     for j in range(3):
                         dchord = max(dchord, abs(dx[i, j]) * scale)
+            rates[q] = dchord / (dmax * dmax)
+            skips[q] = 0
             if dchord < xtol:
                 _apply(ar, lo, hi, x, dx, scale, bed_top, smoothing, nbuf)
                 _newmark_update(ar, lo, hi, x, v, a, xn, vn, an, h, beta, gamma)
