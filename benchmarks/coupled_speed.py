@@ -42,12 +42,14 @@ def run_fmus(duration: float, out: Path) -> float:
     return time.perf_counter() - wall
 
 
-def run_cores(duration: float, timing: dict | None = None, threads: int = 1) -> tuple[float, np.ndarray]:
+def run_cores(duration: float, timing: dict | None = None, threads: int = 1,
+              mooring_options: dict | None = None) -> tuple[float, np.ndarray]:
     """The coupled system with the cores called directly (mirrors the adapters and the master).
 
     Returns the wall time (set-up included) and the surge record; ``timing`` (optional) gets
     ``setup_s``, the wall time before the first step, and ``loop_cpu_s`` / ``loop_wall_s``, the CPU
-    and wall time of the step loop; ``threads``: the mooring lines' threads.
+    and wall time of the step loop; ``threads``: the mooring lines' threads; ``mooring_options``: more
+    MooringModel keyword arguments (none by default: older revisions may not know them).
     """
     from fmus.common.current import CurrentProfile
     from fmus.hull.core.config import DEFAULT_HULL_FILE, load_hull_config
@@ -68,7 +70,8 @@ def run_cores(duration: float, timing: dict | None = None, threads: int = 1) -> 
     system = read_moordyn(DEFAULT_CONFIG)
     # the DDMS mooring FMU's defaults: dt_max 0.2 s, kinematics on (threads passed only when asked for:
     # benchmarks/fmi_overhead.py --base runs this loop on revisions whose model has no threads)
-    mooring = MooringModel(system, dt_max=DT, **({"threads": threads} if threads != 1 else {}))
+    mooring = MooringModel(system, dt_max=DT, **({"threads": threads} if threads != 1 else {}),
+                           **(mooring_options or {}))
     mooring.use_wave_kinematics(WaveKinematicsParameters(
         heading=0.0, preview_time=60.0, band=DEFAULT_BAND, inputs_at_step_end=True,
         ramp_time=system.environment.wave_ramp_time))

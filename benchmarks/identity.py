@@ -11,7 +11,8 @@ benchmarks/coupled_speed.py, and saves the final mooring node arrays, the fairle
 histories and the coupled surge history. ``--compare`` prints the largest absolute and relative
 difference per array and says whether all are bit-identical. Run the baseline from a checkout of
 the base revision (``PYTHONPATH=<checkout>``) and this tree, or this tree with ``--threads 1``
-and ``--threads 2`` (the mooring lines on two threads, in both loops).
+and ``--threads 2`` (the mooring lines on two threads, in both loops). ``--newton-check-skip 0``
+makes every Newton convergence check (the algorithm before the skip), to compare with older revisions.
 """
 
 from __future__ import annotations
@@ -27,7 +28,7 @@ HERE = Path(__file__).resolve().parent
 DT = 0.2
 
 
-def run(duration: float, threads: int = 1) -> dict[str, np.ndarray]:
+def run(duration: float, threads: int = 1, options: dict | None = None) -> dict[str, np.ndarray]:
     sys.path.insert(0, str(HERE))
     from coupled_speed import run_cores
     from mooring_vs_moordyn import DDMS, Motion
@@ -38,7 +39,7 @@ def run(duration: float, threads: int = 1) -> dict[str, np.ndarray]:
     from fmus.mooring.fmu import DEFAULT_BAND
 
     system = read_moordyn(DDMS)
-    model = MooringModel(system, dt_max=DT, **({"threads": threads} if threads != 1 else {}))
+    model = MooringModel(system, dt_max=DT, **({"threads": threads} if threads != 1 else {}), **(options or {}))
     model.use_wave_kinematics(WaveKinematicsParameters(heading=0.0, preview_time=60.0, band=DEFAULT_BAND,
                                                        inputs_at_step_end=True,
                                                        ramp_time=system.environment.wave_ramp_time))
@@ -56,7 +57,7 @@ def run(duration: float, threads: int = 1) -> dict[str, np.ndarray]:
         p1, v1 = base + disp[k + 1], np.broadcast_to(vel[k + 1], base.shape)
         state = model.step(t[k], DT, p0, v0, p1, v1, None, state, eta_preview=float(eta_d[k + 1, 2] / 0.3))
         tension[k] = model.outputs(state).tension
-    _, surge = run_cores(duration, **({"threads": threads} if threads != 1 else {}))
+    _, surge = run_cores(duration, **({"threads": threads} if threads != 1 else {}), mooring_options=options)
     if hasattr(model, "close"):
         model.close()
     return {"mooring_positions": state.positions, "mooring_velocities": state.velocities,
@@ -83,11 +84,15 @@ def main() -> None:
     parser.add_argument("--duration", type=float, default=120.0)
     parser.add_argument("--compare", nargs=2, type=Path)
     parser.add_argument("--threads", type=int, default=1, help="the mooring lines on N threads (this checkout)")
+    parser.add_argument("--newton-check-skip", type=float, default=None,
+                        help="the mooring model's newton_check_skip (0: every convergence check made, the "
+                             "algorithm of revisions before it; default: the model's)")
     args = parser.parse_args()
     logging.basicConfig(level=logging.WARNING)
     if args.compare:
         sys.exit(0 if compare(*args.compare) else 1)
-    np.savez(args.out, **run(args.duration, args.threads))
+    options = {} if args.newton_check_skip is None else {"newton_check_skip": args.newton_check_skip}
+    np.savez(args.out, **run(args.duration, args.threads, options))
 
 
 if __name__ == "__main__":

@@ -16,7 +16,8 @@ or 1 ms where the file gives only a CFL factor), its settled state at rest (200 
 fairlead held) as the static reference; its convergence in dtM is checked by a run at dtM / 2.
 Compared (after the 25 s ramp, per coupled point): static tension, max, min, standard deviation
 and the RMS difference of the two tension histories relative to MoorDyn's range. Results:
-``validation/results/mooring_vs_moordyn_files.json`` (MoorDyn histories cached beside it).
+``validation/results/mooring_vs_moordyn_files.json`` (MoorDyn histories cached beside it) and
+the markdown table of docs/validation.md, printed.
 """
 
 from __future__ import annotations
@@ -92,6 +93,10 @@ def main(argv: list[str] | None = None) -> None:
             ours_wall = time.perf_counter() - wall
             theirs = moordyn_cached(name, path, motion, dtm, args.refresh)
             row = {k: np.round(v, 4).tolist() for k, v in compare(ours, theirs, RAMP).items()}
+            sel = ours["time"] > RAMP
+            row["min_kN"] = np.round(theirs["tension"][sel].min(axis=0) / 1e3, 3).tolist()
+            row["min_diff_kN"] = np.round((ours["tension"][sel].min(axis=0)
+                                           - theirs["tension"][sel].min(axis=0)) / 1e3, 3).tolist()
             row["ours_wall_s"] = ours_wall
             row["substeps_per_step"] = float(ours["counters"][1] / (DURATION / 0.2) / (len(ours["static"]) or 1))
             if not args.no_convergence and motion is SEVERE:
@@ -108,6 +113,29 @@ def main(argv: list[str] | None = None) -> None:
     previous.update(table)
     out.write_text(json.dumps(previous, indent=1))
     logger.info("written %s", out)
+    print(markdown(previous))
+
+
+def _worst(values: list[float]) -> float:
+    """The value of largest magnitude (sign kept): the worst coupled point."""
+    return max(values, key=abs)
+
+
+def markdown(table: dict) -> str:
+    """docs/validation.md's table: per case the worst coupled point's differences [%]; a minimum
+    more than 0.5 % off is given with MoorDyn's trough and the difference in kN (nearly slack)."""
+    lines = ["| case | static | max | min | std | RMS diff / range | sub-steps per step |",
+             "|---|---|---|---|---|---|---|"]
+    for label, row in table.items():
+        name, _, surge, _, _, heave, _ = label.split()
+        case = f"`{CASES[name][0].name}`, {surge} / {heave} m" if name in CASES else label
+        k = max(range(len(row["min"])), key=lambda i: abs(row["min"][i]))
+        mn = f"{row['min'][k]:+.3g}"
+        if abs(row["min"][k]) > 0.5 and "min_kN" in row:
+            mn += f" ({row['min_kN'][k]:.3g} kN: {row['min_diff_kN'][k]:+.2g} kN)"
+        lines.append(f"| {case} | {_worst(row['static']):+.3f} | {_worst(row['max']):+.3f} | {mn} | "
+                     f"{_worst(row['std']):+.3f} | {max(row['rms_of_range']):.3f} | {row['substeps_per_step']:.1f} |")
+    return "\n".join(lines)
 
 
 if __name__ == "__main__":

@@ -24,13 +24,13 @@ DURATION, RAMP = 125.0, 25.0
 
 #: case -> (file, MoorDyn dtM, measured |static| %, |max| %, |min| kN, |std| %, rms % of range)
 MEASURED = {
-    "WD0050_Chain": (INPUTS / "WD0050_Chain.txt", 0.001, 0.039, 0.008, 0.005, 0.004, 0.031),
-    "WD0200_Chain": (INPUTS / "WD0200_Chain.txt", 0.001, 0.019, 0.025, 5.79, 0.022, 0.042),
-    "WD0600_Chain": (INPUTS / "WD0600_Chain.txt", 0.001, 0.006, 0.006, 0.48, 0.015, 0.015),
-    "lines": (INPUTS / "lines.txt", 0.002, 0.008, 0.018, 0.79, 0.008, 0.130),
-    "polyester_simple": (INPUTS / "polyester_simple.txt", 0.002, 0.001, 0.264, 0.16, 0.003, 0.342),
-    "bridle": (DATA / "bridle.dat", 0.001, 0.002, 0.001, 0.42, 0.028, 0.649),
-    "seabed3d": (DATA / "seabed3d.dat", 0.002, 0.021, 0.099, 0.25, 0.029, 0.668),
+    "WD0050_Chain": (INPUTS / "WD0050_Chain.txt", 0.001, 0.039, 0.007, 0.005, 0.004, 0.028),
+    "WD0200_Chain": (INPUTS / "WD0200_Chain.txt", 0.001, 0.016, 0.021, 6.72, 0.020, 0.051),
+    "WD0600_Chain": (INPUTS / "WD0600_Chain.txt", 0.001, 0.006, 0.007, 0.25, 0.015, 0.015),
+    "lines": (INPUTS / "lines.txt", 0.002, 0.008, 0.019, 0.79, 0.006, 0.134),
+    "polyester_simple": (INPUTS / "polyester_simple.txt", 0.002, 0.001, 0.231, 0.16, 0.004, 0.337),
+    "bridle": (DATA / "bridle.dat", 0.001, 0.002, 0.006, 0.40, 0.028, 0.621),
+    "seabed3d": (DATA / "seabed3d.dat", 0.002, 0.021, 0.096, 0.26, 0.041, 0.671),
 }
 
 
