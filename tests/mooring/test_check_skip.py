@@ -23,13 +23,19 @@ def ddms():
     return read_moordyn(DEFAULT_CONFIG)
 
 
-def _motion(t, scale):
+def _from_rest(t):
     """Surge and heave from rest (no velocity jump at t = 0)."""
-    return (scale * np.array([3.0 * (1.0 - np.cos(0.3 * t)), 0.0, 1.5 * (1.0 - np.cos(0.7 * t))]),
-            scale * np.array([0.9 * np.sin(0.3 * t), 0.0, 1.05 * np.sin(0.7 * t)]))
+    return (np.array([3.0 * (1.0 - np.cos(0.3 * t)), 0.0, 1.5 * (1.0 - np.cos(0.7 * t))]),
+            np.array([0.9 * np.sin(0.3 * t), 0.0, 1.05 * np.sin(0.7 * t)]))
 
 
-def _run(model, steps, state=None, first=0, scale=1.0):
+def _with_jump(t):
+    """The same amplitudes started at full velocity (a velocity jump at t = 0)."""
+    return (np.array([3.0 * np.sin(0.3 * t), 0.0, 1.5 * np.sin(0.7 * t)]),
+            np.array([0.9 * np.cos(0.3 * t), 0.0, 1.05 * np.cos(0.7 * t)]))
+
+
+def _run(model, steps, state=None, first=0, motion=_from_rest):
     """Tensions, the clusters that skipped their last check, and the final state of ``steps`` steps."""
     x0 = model.file_positions()
     if state is None:
@@ -37,7 +43,7 @@ def _run(model, steps, state=None, first=0, scale=1.0):
     tensions, skipped = [], []
     for k in range(first, first + steps):
         t = k * DT
-        (d0, v0), (d1, v1) = _motion(t, scale), _motion(t + DT, scale)
+        (d0, v0), (d1, v1) = motion(t), motion(t + DT)
         state = model.step(t, DT, x0 + d0, np.broadcast_to(v0, x0.shape), x0 + d1, np.broadcast_to(v1, x0.shape),
                            None, state)
         tensions.append(model.outputs(state).tension.copy())
@@ -75,21 +81,8 @@ def test_after_a_velocity_jump_the_change_is_that_of_another_sequence_of_sub_ste
     one of its decisions, and the run then differs as much as with a 1 % change of its tolerance
     (measured: 1.4e-3 of the largest tension, 1.8e-3 for error_atol 1.01 mm instead of 1 mm)."""
 
-    def jump(model):
-        x0 = model.file_positions()
-        state = model.init(x0)
-        out = []
-        for k in range(250):
-            t = k * DT
-            d0, d1 = (np.array([3.0 * np.sin(0.3 * s), 0.0, 1.5 * np.sin(0.7 * s)]) for s in (t, t + DT))
-            v0, v1 = (np.array([0.9 * np.cos(0.3 * s), 0.0, 1.05 * np.cos(0.7 * s)]) for s in (t, t + DT))
-            state = model.step(t, DT, x0 + d0, np.broadcast_to(v0, x0.shape), x0 + d1, np.broadcast_to(v1, x0.shape),
-                               None, state)
-            out.append(model.outputs(state).tension.copy())
-        return np.array(out)
-
-    checked = jump(MooringModel(ddms, dt_max=DT, newton_check_skip=0.0))
-    skipping = jump(MooringModel(ddms, dt_max=DT))
+    checked = _run(MooringModel(ddms, dt_max=DT, newton_check_skip=0.0), 250, motion=_with_jump)[0]
+    skipping = _run(MooringModel(ddms, dt_max=DT), 250, motion=_with_jump)[0]
     assert np.abs(skipping - checked).max() / checked.max() < 4.5e-3
 
 
