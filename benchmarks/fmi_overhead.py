@@ -23,7 +23,8 @@ that should give the same bits can be compared in the same script.
 ``--layers``: instead, one 600-s run through the FMUs of this checkout with wall-clock timers
 around each layer of every call (the master's call, the FMU runtime's method, the adapter's
 ``do_step``, the core's ``step`` / ``outputs``, the recorder), per step; the timers add about
-1 us each. The differences between layers are the C shim, the runtime and the adapters.
+1 us each; ``--threads N``: the mooring lines on N threads. The differences between layers are the
+C shim, the runtime and the adapters.
 
 ``--base DIR``: the same measurement on the checkout DIR (``git archive`` of the base revision,
 its FMUs built there with ``python build_fmus.py``) and on this tree, each in a fresh process,
@@ -134,7 +135,7 @@ def measure(duration: float, inner: int = 3) -> dict:
     return result
 
 
-def layers(duration: float) -> dict:
+def layers(duration: float, threads: int = 1) -> dict:
     """Wall time per step [us] inside each layer of the FMU run (this checkout's master and runtime)."""
     from collections import defaultdict
 
@@ -202,16 +203,16 @@ def layers(duration: float) -> dict:
     try:
         with tempfile.TemporaryDirectory() as tmp:
             config = run_module.RunConfig(duration=60.0, out=Path(tmp) / "warm", fmu_dir=ROOT / "build" / "fmus")
-            run_module.run(config)
+            run_module.run(config, threads=threads)
             total.clear()
             run_module.run(run_module.RunConfig(duration=duration, out=Path(tmp) / "run",
-                                                fmu_dir=ROOT / "build" / "fmus"))
+                                                fmu_dir=ROOT / "build" / "fmus"), threads=threads)
     finally:
         for cls, name, original in reversed(undo):
             setattr(cls, name, original)
     n = int(round(duration / DT))
-    return {"duration_s": duration, "us_per_step": {k: 1e6 * v / n for k, v in sorted(total.items())},
-            "load": os.getloadavg()[0]}
+    return {"duration_s": duration, "threads": threads,
+            "us_per_step": {k: 1e6 * v / n for k, v in sorted(total.items())}, "load": os.getloadavg()[0]}
 
 
 def _child(path: str | None, duration: float, inner: int) -> dict:
@@ -236,11 +237,12 @@ def main() -> None:
     parser.add_argument("--base", type=str, default=None, help="checkout of the base revision (FMUs built)")
     parser.add_argument("--json", type=Path, default=ROOT / "benchmarks" / "results" / "fmi_overhead.json")
     parser.add_argument("--layers", action="store_true", help="time each layer of the FMU run instead")
+    parser.add_argument("--threads", type=int, default=1, help="with --layers: threads of the mooring lines")
     parser.add_argument("--child", action="store_true", help=argparse.SUPPRESS)
     args = parser.parse_args()
     logging.basicConfig(level=logging.WARNING)
     if args.layers:
-        result = layers(args.duration)
+        result = layers(args.duration, args.threads)
         for label, us in result["us_per_step"].items():
             print(f"{label:44s} {us:8.1f} us/step")
         args.json.parent.mkdir(parents=True, exist_ok=True)

@@ -52,7 +52,8 @@ ADVANCE = "mooring advance (gen.-alpha Newton, kinematics; end reactions and lim
 
 #: cProfile groups: (label, substring of the function's file or name), first match wins.
 GROUPS = (
-    ("mooring kernel advance", "advance"),  # advance and advance_and_measure
+    ("mooring kernel advance", "serve_part"),  # the step's kernel (bound_step)
+    ("mooring kernel advance", "advance"),
     ("mooring kernel end_reactions / line_extremes", "end_reactions"),
     ("mooring kernel end_reactions / line_extremes", "line_extremes"),
     ("hull kernel hull_step (wave filters, RK4)", "hull_step"),
@@ -126,11 +127,12 @@ def profile_cores(duration: float, threads: int = 1) -> tuple[dict, object, obje
 
     import fmus.hull.core.model as hull_model
     import fmus.mooring.core.model as mooring_model
+    from fmus.mooring.core.bound_step import LineSessions
 
     timers = Timers()
-    originals = (hull_model.hull_step, mooring_model.advance_lines)
+    originals = (hull_model.hull_step, LineSessions.advance)
     hull_model.hull_step = timers.wrap(HULL_KERNEL, originals[0])
-    mooring_model.advance_lines = timers.wrap(ADVANCE, originals[1])
+    LineSessions.advance = timers.wrap(ADVANCE, originals[1])
     captured = {}
     step_m, out_m = mooring_model.MooringModel.step, mooring_model.MooringModel.outputs
     step_h = hull_model.HullModel.step
@@ -153,7 +155,7 @@ def profile_cores(duration: float, threads: int = 1) -> tuple[dict, object, obje
         timing: dict = {}
         wall, _ = run_cores(duration, timing, threads=threads)
     finally:
-        hull_model.hull_step, mooring_model.advance_lines = originals
+        hull_model.hull_step, LineSessions.advance = originals
         mooring_model.MooringModel.step, mooring_model.MooringModel.outputs = step_m, out_m
         hull_model.HullModel.step = step_h
         WaveModel.outputs = out_w

@@ -5,7 +5,7 @@
 
 The 12-line DDMS system (the mooring FMU's defaults, wave kinematics on) follows the prescribed
 surge/heave motion of benchmarks/mooring_vs_moordyn.py for ``--steps`` 0.2-s steps; the
-arguments of the last step's ``advance_and_measure`` are kept, and one sub-step of each of the 12
+arguments of the last step's advance (``bound_step.LineSessions.advance``) are kept, and one sub-step of each of the 12
 lines is then run ``--repeat`` times from that state by a copy of ``substep.newton_substep`` with
 ``clock_gettime`` between its pieces (called through ctypes from the compiled code, ~30 ns per
 reading). Prints the time per line and piece and the first Newton correction and the chord
@@ -29,7 +29,7 @@ sys.path[:0] = [str(HERE.parent), str(HERE)]
 from kernel_ab import DT, model_of  # noqa: E402
 from mooring_vs_moordyn import Motion  # noqa: E402
 
-from fmus.mooring.core import macro_step  # noqa: E402
+from fmus.mooring.core import bound_step  # noqa: E402
 from fmus.mooring.core.integrator import _cluster_nodes  # noqa: E402
 from fmus.mooring.core.substep import (  # noqa: E402
     ENV_BEDTOP,
@@ -117,8 +117,8 @@ def nsub(D, T, buf, ar, q, lo, hi, x, v, a, xn, vn, an, xe, ve, ae, h, cur_d, cu
     return 1
 @njit
 def run(nrep, D, T, buf, A, x0, v0_, a0):
-    (ar, x, v, a, span, h_next, h_max, h_min, p0, v0, p1, v1, cur_d, cur_s, wg, f0, f1, s0, s1,
-     kin_t0, ramp_time, fu, fa, zeta, am, af, beta, gamma, lumped, xtol, max_iter, atol, rtol, ttol, counters,
+    (ar, x, v, a, span, h_next, rates, skips, h_max, h_min, p0, v0, p1, v1, cur_d, cur_s, wg, f0, f1, s0, s1,
+     kin_t0, ramp_time, fu, fa, zeta, am, af, beta, gamma, lumped, xtol, max_iter, skip, atol, rtol, ttol, counters,
      work_arrays, state_work) = A
     xn, vn, an, xe, ve, ae = state_work
     it = np.zeros(1, dtype=np.int64)
@@ -140,15 +140,16 @@ def run(nrep, D, T, buf, A, x0, v0_, a0):
             tot += now(buf) - t0
     return tot
 def captured_step(steps: int) -> tuple:
-    """The arguments of ``advance_and_measure`` at the start of the last of ``steps`` steps."""
-    real = macro_step.advance_and_measure
+    """The arguments of the step's advance (``bound_step.LineSessions.advance``) at the start of the
+    last of ``steps`` steps."""
+    real = bound_step.LineSessions.advance
     seen = {}
 
-    def keep(*args):
+    def keep(self, *args):
         seen["args"] = [a.copy() if isinstance(a, np.ndarray) else a for a in args]
-        return real(*args)
+        return real(self, *args)
 
-    macro_step.advance_and_measure = keep
+    bound_step.LineSessions.advance = keep
     try:
         model, base, state, _ = model_of("fmus")
         t = np.arange(steps + 1) * DT
@@ -159,8 +160,8 @@ def captured_step(steps: int) -> tuple:
             p1, v1 = base + disp[k + 1], np.broadcast_to(vel[k + 1], base.shape)
             state = model.step(t[k], DT, p0, v0, p1, v1, None, state, eta_preview=float(eta[k + 1, 2] / 0.3))
     finally:
-        macro_step.advance_and_measure = real
-    return tuple(seen["args"][:37])
+        bound_step.LineSessions.advance = real
+    return tuple(seen["args"][:40])  # up to state_work
 
 
 def main() -> None:
@@ -183,7 +184,7 @@ def main() -> None:
     print(f"\nsum {T[:9].sum() / per / 1e3:.2f} us, the whole call {total / per / 1e3:.2f} us per line; "
           f"sub-steps converged by the first correction alone: {T[9] / per:.0%}")
     print(f"first Newton correction {D[:, 0].min():.3g} to {D[:, 0].max():.3g} m, chord correction "
-          f"{D[:, 1].min():.3g} to {D[:, 1].max():.3g} m (xtol {A[29]:g} m)")
+          f"{D[:, 1].min():.3g} to {D[:, 1].max():.3g} m (xtol {A[31]:g} m)")
 
 
 if __name__ == "__main__":

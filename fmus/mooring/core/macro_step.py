@@ -1,65 +1,27 @@
-"""One compiled call per coupling step: advance the lines, then measure the new state.
+"""One compiled call per coupling step and range of lines: advance them, then measure the new state.
 
 Calling a numba kernel from Python unboxes its ``ChainArrays`` argument (35 arrays), which costs
 tens of microseconds; the model used to make three such calls per step (the advance, the overload
-check, the end reactions for the outputs). :func:`advance_and_measure` makes them one call; the
-kernels and their inputs are unchanged, so the results are the same bits. With the lines split over
-threads (:mod:`fmus.mooring.core.line_threads`) each thread advances and measures its own range of
-clusters (:func:`advance_part`), the same bits again (every cluster, chain, line and node is
-computed by exactly one range, with the same arithmetic).
+check, the end reactions for the outputs). :func:`advance_part` makes them one call for a range of
+clusters, run by :mod:`fmus.mooring.core.bound_step` on one thread or on several
+(:mod:`fmus.mooring.core.line_threads`): every cluster, chain, line and node is computed by
+exactly one range, with the same arithmetic, so the results are the same bits for any split.
 """
 
 from __future__ import annotations
 
-from functools import partial
-
 import numpy as np
 from numba import njit
 
-from fmus.mooring.core.integrator import STATUS_OK, advance, advance_clusters, end_kinematics, end_reactions
+from fmus.mooring.core.integrator import advance_clusters, end_kinematics, end_reactions
 from fmus.mooring.core.limits import line_extremes
-
-
-@njit(cache=True, nogil=True)
-def advance_and_measure(ar, x, v, a, span, h_next, rates, skips, h_max, h_min, p0, v0, p1, v1, cur_d, cur_s, wg, f0,
-                        f1, s0, s1, kin_t0, ramp_time, fu, fa, zeta, am, af, beta, gamma, lumped, xtol, max_iter, skip,
-                        atol, rtol, ttol, counters, work_arrays, state_work, extremes, ends):
-    """:func:`fmus.mooring.core.integrator.advance`, then on success the line extremes and end reactions.
-
-    Parameters
-    ----------
-    ar, x, ..., state_work
-        As :func:`fmus.mooring.core.integrator.advance`.
-    extremes : tuple
-        Output buffers of :func:`fmus.mooring.core.limits.line_extremes` (strain_ratio,
-        strain_elem, tension_ratio, tension_elem, strain, force).
-    ends : ndarray, shape (n_chains, 2, 3)
-        Output: force of each chain on its two end points [N]
-        (:func:`fmus.mooring.core.integrator.end_reactions`) at the end of the step.
-
-    Returns
-    -------
-    status, cluster, tau
-        As :func:`fmus.mooring.core.integrator.advance`.
-    over : bool
-        Whether any line is beyond a limit at the end of the step (False if the step failed).
-    """
-    status, cluster, tau = advance(ar, x, v, a, span, h_next, rates, skips, h_max, h_min, p0, v0, p1, v1, cur_d, cur_s,
-                                   wg, f0, f1, s0, s1, kin_t0, ramp_time, fu, fa, zeta, am, af, beta, gamma, lumped,
-                                   xtol, max_iter, skip, atol, rtol, ttol, counters, work_arrays, state_work)
-    if status != STATUS_OK:
-        return status, cluster, tau, False
-    s_ratio, s_elem, t_ratio, t_elem, strain, force = extremes
-    over = line_extremes(ar, x, v, s_ratio, s_elem, t_ratio, t_elem, strain, force)
-    end_reactions(ar, x, v, cur_d, cur_s, fu, fa, zeta, ends)
-    return status, cluster, tau, over
 
 
 @njit(cache=True, nogil=True)
 def advance_part(q_lo, q_hi, ar, x, v, a, span, h_next, rates, skips, h_max, h_min, p0, v0, p1, v1, cur_d, cur_s, wg,
                  f0, f1, s0, s1, kin_t0, ramp_time, fu, fa, zeta, am, af, beta, gamma, lumped, xtol, max_iter, skip,
                  atol, rtol, ttol, work_arrays, state_work, status, where, per_cluster, extremes, ends, over, part):
-    """Clusters q_lo .. q_hi - 1 of :func:`advance_and_measure`, on any thread (the GIL is released).
+    """Advance and measure clusters q_lo .. q_hi - 1 over a step, on any thread (the GIL is released).
 
     Advances them (``integrator.advance_clusters``: their outcomes into ``status``, ``where``,
     ``per_cluster``), then measures them as if the step succeeded: their nodes' kinematics at the
@@ -73,49 +35,6 @@ def advance_part(q_lo, q_hi, ar, x, v, a, span, h_next, rates, skips, h_max, h_m
     s_ratio, s_elem, t_ratio, t_elem, strain, force = extremes
     over[part] = line_extremes(ar, x, v, s_ratio, s_elem, t_ratio, t_elem, strain, force, q_lo, q_hi)
     end_reactions(ar, x, v, cur_d, cur_s, fu, fa, zeta, ends, q_lo, q_hi)
-
-
-def advance_lines(threads, parts, outcomes, ar, x, v, a, span, h_next, rates, skips, h_max, h_min, p0, v0, p1, v1,
-                  cur_d, cur_s, wg, f0, f1, s0, s1, kin_t0, ramp_time, fu, fa, zeta, am, af, beta, gamma, lumped, xtol,
-                  max_iter, skip, atol, rtol, ttol, counters, work_arrays, state_work, extremes, ends):
-    """:func:`advance_and_measure` with the clusters in ``parts`` on the threads of ``threads``.
-
-    Parameters
-    ----------
-    threads : LineThreads
-        :class:`fmus.mooring.core.line_threads.LineThreads` with at least ``len(parts)`` threads.
-    parts : list of (first, stop)
-        Contiguous ranges of clusters covering all of them, one per thread
-        (:func:`fmus.mooring.core.line_threads.split_clusters`); one range: one compiled call on
-        this thread.
-    outcomes : tuple
-        ``integrator.cluster_outcomes(n_clusters)``, reused from step to step.
-    ar, ..., ends
-        As :func:`advance_and_measure`.
-
-    Returns
-    -------
-    As :func:`advance_and_measure`, the same bits for any ``parts``: the counters summed over the
-    clusters (integers), the lowest-numbered failing cluster.
-    """
-    if len(parts) == 1:
-        return advance_and_measure(ar, x, v, a, span, h_next, rates, skips, h_max, h_min, p0, v0, p1, v1, cur_d, cur_s,
-                                   wg, f0, f1, s0, s1, kin_t0, ramp_time, fu, fa, zeta, am, af, beta, gamma, lumped,
-                                   xtol, max_iter, skip, atol, rtol, ttol, counters, work_arrays, state_work, extremes,
-                                   ends)
-    status, where, per_cluster = outcomes
-    per_cluster[:] = 0  # the clusters add their counts of this step
-    over = np.zeros(len(parts), dtype=np.bool_)
-    common = (ar, x, v, a, span, h_next, rates, skips, h_max, h_min, p0, v0, p1, v1, cur_d, cur_s, wg, f0, f1, s0, s1,
-              kin_t0, ramp_time, fu, fa, zeta, am, af, beta, gamma, lumped, xtol, max_iter, skip, atol, rtol, ttol,
-              work_arrays, state_work, status, where, per_cluster, extremes, ends, over)
-    threads.run([partial(advance_part, first, stop, *common, k) for k, (first, stop) in enumerate(parts)])
-    counters += per_cluster.sum(axis=0)
-    failed = np.flatnonzero(status)
-    if failed.size:
-        q = int(failed[0])
-        return int(status[q]), q, float(where[q]), False
-    return STATUS_OK, -1, 0.0, bool(over.any())
 
 
 @njit(cache=True)
