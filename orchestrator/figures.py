@@ -23,6 +23,8 @@ from orchestrator.statistics import TRANSIENT, load_run  # noqa: E402
 
 logger = logging.getLogger(__name__)
 
+#: Margins and gaps of the figures (fractions of the figure; wspace/hspace of the axes' size).
+LAYOUT = {"left": 0.075, "right": 0.975, "bottom": 0.07, "top": 0.92, "wspace": 0.2, "hspace": 0.3}
 MOTIONS = (("surge", "m", 1.0), ("heave", "m", 1.0), ("pitch", "deg", 180.0 / np.pi))
 LINES = (2, 8)
 
@@ -55,7 +57,7 @@ def plot_motions(run: Path, out: Path, transient: float = TRANSIENT) -> Path:
     axes[2, 0].set_xlabel("t [s]")
     axes[2, 1].set_xlabel("f [Hz]")
     fig.suptitle(_title(attrs))
-    return _save(fig, out)
+    return _save(fig, out, bottom=0.06, top=0.94, hspace=0.2)
 
 
 def plot_tensions(run: Path, out: Path, transient: float = TRANSIENT) -> Path:
@@ -68,7 +70,7 @@ def plot_tensions(run: Path, out: Path, transient: float = TRANSIENT) -> Path:
         ax.grid(alpha=0.3)
     axes[-1].set_xlabel("t [s]")
     fig.suptitle(_title(attrs))
-    return _save(fig, out)
+    return _save(fig, out, bottom=0.09, top=0.92, hspace=0.08)
 
 
 def plot_comparison(random_run: Path, groups_run: Path, out: Path, transient: float = TRANSIENT) -> Path:
@@ -86,7 +88,7 @@ def plot_comparison(random_run: Path, groups_run: Path, out: Path, transient: fl
     for ax in axes.ravel():
         ax.grid(alpha=0.3)
     _share_limits(axes)
-    return _save(fig, out)
+    return _save(fig, out, bottom=0.05, top=0.96, hspace=0.36)
 
 
 def _share_limits(axes: np.ndarray) -> None:
@@ -101,8 +103,14 @@ def _title(attrs: dict) -> str:
     return f"{attrs.get('case', '?')}, {attrs.get('waves', '?')} waves, seed {attrs.get('seed', '?')}"
 
 
-def _save(fig, out: Path) -> Path:
-    fig.tight_layout()
+def _save(fig, out: Path, **margins: float) -> Path:
+    """Write ``fig`` as a PNG with fixed margins (``layout``'s defaults, ``margins`` overriding them).
+
+    Fixed margins instead of ``tight_layout``, which draws the whole figure once more to measure
+    its texts (0.5 s of a run's report, docs/performance.md); the defaults fit these figures'
+    tick labels and titles.
+    """
+    fig.subplots_adjust(**(LAYOUT | margins))
     out = Path(out)
     out.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(out, dpi=110)

@@ -13,6 +13,8 @@ import numpy as np  # noqa: E402
 
 from fmus.common.spectra import envelope_spectrum, jonswap  # noqa: E402
 from fmus.common.wave_analysis import envelope, envelope_segment, measure_record, spectrum  # noqa: E402
+from orchestrator.figures import LAYOUT  # noqa: E402
+from orchestrator.statistics import load_run  # noqa: E402
 
 logger = logging.getLogger(__name__)
 
@@ -39,8 +41,6 @@ def plot_wave_records(files: list[Path], out: Path, sea: dict) -> Path:
     sea : dict
         ``Hs``, ``Tp``, ``gamma`` of the case.
     """
-    import xarray as xr
-
     Hs, Tp, gamma = sea["Hs"], sea["Tp"], sea["gamma"]
     fig, axes = plt.subplots(2, 2, figsize=(13, 8.5))
     records = list(axes[0])
@@ -51,8 +51,8 @@ def plot_wave_records(files: list[Path], out: Path, sea: dict) -> Path:
     f_t = np.linspace(0.2 / Tp, 4.0 / Tp, 800)
     axes[1, 0].plot(f_t, 2 * np.pi * jonswap(2 * np.pi * f_t, Hs, Tp, gamma), "k-", lw=2, label="target JONSWAP")
     for path, ax in zip(files, records, strict=False):
-        with xr.open_dataset(path, engine="h5netcdf") as ds:
-            t, eta, attrs = ds["time"].values, ds["eta"].values, dict(ds.attrs)
+        channels, _, attrs = load_run(path, 0.0)  # h5py: importing xarray took 0.3 s of a run's report
+        t, eta = channels["time"], channels["eta"]
         m = settled(t, attrs)
         dt = float(t[1] - t[0])
         kind = attrs.get("waves", path.stem)
@@ -81,7 +81,7 @@ def plot_wave_records(files: list[Path], out: Path, sea: dict) -> Path:
         ax.legend()
         ax.grid(alpha=0.3)
     fig.suptitle(f"Hs {Hs} m, Tp {Tp} s, gamma {gamma}")
-    fig.tight_layout()
+    fig.subplots_adjust(**(LAYOUT | {"top": 0.91, "hspace": 0.32}))  # not tight_layout: it draws the figure twice
     out = Path(out)
     fig.savefig(out, dpi=110)
     plt.close(fig)

@@ -11,7 +11,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy import signal
 
 from fmus.common.spectra import envelope_shape
 
@@ -37,12 +36,49 @@ def spectrum(x: np.ndarray, dt: float, segment: float) -> tuple[np.ndarray, np.n
     """
     x = np.asarray(x, dtype=float)
     nperseg = int(min(x.size, max(8, round(segment / dt))))
-    return signal.welch(x - x.mean(), fs=1.0 / dt, nperseg=nperseg, detrend=False)
+    return welch(x - x.mean(), 1.0 / dt, nperseg)
+
+
+def welch(x: np.ndarray, fs: float, nperseg: int) -> tuple[np.ndarray, np.ndarray]:
+    """Welch's averaged periodogram: ``scipy.signal.welch(x, fs, nperseg=nperseg, detrend=False)``.
+
+    Periodic Hann window, 50 % overlap (``nperseg // 2`` samples), one-sided density [unit^2/Hz],
+    the mean over the segments; written with numpy (importing scipy.signal takes about a second,
+    paid by every run that writes its report). tests/waves/test_wave_analysis.py compares it with
+    scipy's.
+
+    Parameters
+    ----------
+    x : ndarray, shape (n,)
+        Record, n >= nperseg.
+    fs : float
+        Sampling frequency [Hz].
+    nperseg : int
+        Segment length [samples].
+    """
+    x = np.asarray(x, dtype=float)
+    if not 1 <= nperseg <= x.size:
+        raise ValueError(f"nperseg {nperseg}: 1 to the record's {x.size} samples")
+    win = 0.5 - 0.5 * np.cos(2.0 * np.pi * np.arange(nperseg) / nperseg)
+    step = nperseg - nperseg // 2
+    segments = np.lib.stride_tricks.sliding_window_view(x, nperseg)[::step]
+    spec = np.fft.rfft(segments * win, axis=-1)
+    density = (spec.real**2 + spec.imag**2) / (fs * float((win * win).sum()))
+    nyquist = nperseg // 2 if nperseg % 2 == 0 else None  # an even length's last bin has no mirror
+    density[:, 1:nyquist] *= 2.0  # the negative frequencies folded in
+    return np.fft.rfftfreq(nperseg, 1.0 / fs), density.mean(axis=0)
 
 
 def envelope(eta: np.ndarray) -> np.ndarray:
-    """Envelope A(t) = |eta + i H[eta]| of a record (FFT Hilbert transform)."""
-    return np.abs(signal.hilbert(np.asarray(eta, dtype=float) - np.mean(eta)))
+    """Envelope A(t) = |eta + i H[eta]| of a record (FFT Hilbert transform, as ``scipy.signal.hilbert``)."""
+    x = np.asarray(eta, dtype=float) - np.mean(eta)
+    n = x.size
+    gain = np.zeros(n)
+    gain[0] = 1.0
+    if n % 2 == 0:
+        gain[n // 2] = 1.0
+    gain[1:(n + 1) // 2] = 2.0
+    return np.abs(np.fft.ifft(np.fft.fft(x) * gain))
 
 
 def peak_frequency(f: np.ndarray, S: np.ndarray) -> float:
