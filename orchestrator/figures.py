@@ -39,6 +39,7 @@ def _semilogy(ax, f: np.ndarray, S: np.ndarray, decades: float = 6.0) -> None:
     top = float(S[band].max()) if band.any() and S[band].max() > 0 else 1.0
     ax.semilogy(f, np.maximum(S, top * 10.0**-decades), lw=0.8)
     ax.set_ylim(top * 10.0**-decades, top * 3.0)
+    ax.minorticks_off()  # 8 per decade over 6 decades: a third of the figure's drawing time
 
 
 def plot_motions(run: Path, out: Path, transient: float = TRANSIENT) -> Path:
