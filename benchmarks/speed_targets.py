@@ -17,7 +17,9 @@
    coupling), timed over ``--moordyn-duration`` and scaled to 1800 s (its cost per step is
    constant). Target: MoorDyn / run >= 20. The same process's start-up is timed with a 0.2-s run.
 3. **3-h run**: the stepping time of a 10800-s coupled run estimated from (2) as
-   (run - 0.2-s run) x 10800 / duration. Target <= 30 s.
+   (run - 0.2-s run - report) x 10800 / duration, the report being the figures and stats.md
+   that ``orchestrator run`` writes after a run longer than 1200 s (timed again in a fresh
+   process on the run's results; a 3-h run writes it once). Target <= 30 s.
 
 Each measurement alternates with its MoorDyn peer ``--repeat`` times (the machine is shared);
 the best and the spread of each ratio are reported, with the wall time per simulated hour.
@@ -108,6 +110,28 @@ def cold_run(duration: float, out: Path, threads: int) -> float:
     return wall
 
 
+REPORT_TIME = """
+import sys, time
+start = time.perf_counter()
+from orchestrator.report import write_run_report
+write_run_report(sys.argv[1])
+print(time.perf_counter() - start)
+"""
+
+
+def report_time(run_dir: Path) -> float:
+    """Time [s] the run's report (figures, stats.md; imports included) takes, timed inside a fresh
+    process on a copy of the run's results (``orchestrator run`` writes it after runs > 1200 s)."""
+    import shutil
+
+    with tempfile.TemporaryDirectory() as tmp:
+        for name in ("results.nc", "config.json"):
+            shutil.copy(run_dir / name, Path(tmp) / name)
+        proc = subprocess.run([sys.executable, "-c", REPORT_TIME, tmp], cwd=ROOT, capture_output=True, text=True,
+                              check=True)
+    return float(proc.stdout.strip().splitlines()[-1])
+
+
 def spread(values: list[float]) -> dict:
     return {"best": max(values), "worst": min(values), "all": values}
 
@@ -158,24 +182,26 @@ def main() -> None:
     with tempfile.TemporaryDirectory() as tmp:
         cold_run(0.2, Path(tmp) / "warm", threads[0])  # the numba caches exist (a fresh checkout compiles once)
         for n in threads:
-            cold, start, md_c, ratios = [], [], [], []
+            cold, start, report, md_c, ratios = [], [], [], [], []
             for k in range(args.repeat):
                 cold.append(cold_run(args.coupled_duration, Path(tmp) / f"run{n}_{k}", n))
                 start.append(cold_run(0.2, Path(tmp) / f"start{n}_{k}", n))
+                report.append(report_time(Path(tmp) / f"run{n}_{k}") if args.coupled_duration > 1200.0 else 0.0)
                 md = run_moordyn(motion, args.moordyn_duration, DT)
                 md_c.append(md["wall"] * args.coupled_duration / args.moordyn_duration)
                 ratios.append(md_c[-1] / cold[-1])
                 logger.info("threads %d: cold %.0f-s run %.2f s (0.2-s run %.2f s), MoorDyn alone %.1f s (scaled): "
                             "ratio %.1f", n, args.coupled_duration, cold[-1], start[-1], md_c[-1], ratios[-1])
-            stepping = [c - s for c, s in zip(cold, start, strict=True)]
+            stepping = [c - s - r for c, s, r in zip(cold, start, report, strict=True)]
             result[f"coupled_cold_threads_{n}"] = {
                 "duration_s": args.coupled_duration, "run_wall_s": cold, "startup_wall_s": start,
+                "report_wall_s": report,
                 "moordyn_alone_wall_s_scaled": md_c, "moordyn_measured_over_s": args.moordyn_duration,
                 "run_wall_per_hour_s": min(cold) / h, "moordyn_wall_per_hour_s": min(md_c) / h,
                 "ratio_wall": spread(ratios), "target": 20.0,
                 "three_hour_stepping_estimate_s": [10800.0 / args.coupled_duration * s for s in stepping],
                 "three_hour_target_s": 30.0,
-                "three_hour_method": "(cold run - cold 0.2-s run) x 10800 / duration"}
+                "three_hour_method": "(cold run - cold 0.2-s run - the run's report) x 10800 / duration"}
     result["load_average_end"] = os.getloadavg()
     args.json.parent.mkdir(parents=True, exist_ok=True)
     args.json.write_text(json.dumps(result, indent=2))
