@@ -119,16 +119,17 @@ print(time.perf_counter() - start)
 """
 
 
-def report_time(run_dir: Path) -> float:
+def report_time(run_dir: Path, root: Path = ROOT) -> float:
     """Time [s] the run's report (figures, stats.md; imports included) takes, timed inside a fresh
-    process on a copy of the run's results (``orchestrator run`` writes it after runs > 1200 s)."""
+    process on a copy of the run's results (``orchestrator run`` writes it after runs > 1200 s),
+    with the code of the checkout ``root``."""
     import shutil
 
     with tempfile.TemporaryDirectory() as tmp:
         for name in ("results.nc", "config.json"):
             shutil.copy(run_dir / name, Path(tmp) / name)
-        proc = subprocess.run([sys.executable, "-c", REPORT_TIME, tmp], cwd=ROOT, capture_output=True, text=True,
-                              check=True)
+        proc = subprocess.run([sys.executable, "-c", REPORT_TIME, tmp], cwd=root, capture_output=True, text=True,
+                              check=True, env=dict(os.environ, PYTHONPATH=str(root)))
     return float(proc.stdout.strip().splitlines()[-1])
 
 

@@ -139,7 +139,7 @@ def test_close_stops_a_worker_that_is_in_its_session():
 _KERNEL_LOADS = """
 import sys
 import numpy as np
-from fmus.mooring.core.bound_step import serve_part
+from fmus.mooring.core.bound_step import serve_part, step_outcome
 from fmus.mooring.core.io import read_moordyn
 from fmus.mooring.core.macro_step import advance_part, motion_suspect
 from fmus.mooring.core.model import MooringModel
@@ -147,7 +147,7 @@ from fmus.mooring.core.wave_kinematics import WaveKinematicsParameters
 from fmus.mooring.fmu import DEFAULT_BAND, DEFAULT_CONFIG
 
 def loaded():
-    return [len(kernel.overloads) for kernel in (serve_part, advance_part, motion_suspect)]
+    return [len(kernel.overloads) for kernel in (serve_part, advance_part, motion_suspect, step_outcome)]
 
 model = MooringModel(read_moordyn(DEFAULT_CONFIG), dt_max=0.2, threads=int(sys.argv[1]))
 model.use_wave_kinematics(WaveKinematicsParameters(heading=0.3, preview_time=60.0, band=DEFAULT_BAND))
@@ -165,15 +165,15 @@ print(before, at_init, loaded())
 
 @pytest.mark.parametrize("threads", [1, 2])
 def test_the_step_kernels_are_loaded_at_init_not_at_the_first_step(threads):
-    """In a fresh process, init() loads (from numba's cache) the step's kernel and the motion
-    check with the step's argument types: the steps that follow (wave kinematics on) need no
+    """In a fresh process, init() loads (from numba's cache) the step's kernel, its outcome and the
+    motion check with the step's argument types: the steps that follow (wave kinematics on) need no
     other version of either (advance_part is called only inside the step's kernel)."""
     done = subprocess.run([sys.executable, "-c", _KERNEL_LOADS, str(threads)], cwd=ROOT, capture_output=True,
                           text=True, timeout=600, check=False)
     assert done.returncode == 0, done.stderr[-3000:]
     before, at_init, after = ast.literal_eval("(" + done.stdout.strip().replace("] [", "], [") + ")")
-    assert before == [0, 0, 0]
-    assert at_init == [1, 0, 1]
+    assert before == [0, 0, 0, 0]
+    assert at_init == [1, 0, 1, 1]
     assert after == at_init
 
 

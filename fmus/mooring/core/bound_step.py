@@ -79,6 +79,23 @@ def serve_part(ctl, limit, params, q_lo, q_hi, part, ar, x, v, a, h_next, rates,
         request = watch(ctl, REQUEST)
 
 
+@njit(cache=True)
+def step_outcome(counters, per_cluster, status, where, over):
+    """After every part ran: the counters of this step added (integers), then (status, cluster,
+    time of the failure) of the lowest-numbered failing cluster, else (STATUS_OK, -1, 0.0), and
+    whether any line is beyond a limit (False if a cluster failed)."""
+    for q in range(per_cluster.shape[0]):
+        for j in range(per_cluster.shape[1]):
+            counters[j] += per_cluster[q, j]
+    for q in range(status.shape[0]):
+        if status[q] != STATUS_OK:
+            return status[q], q, where[q], False
+    any_over = False
+    for k in range(over.shape[0]):
+        any_over = any_over or over[k]
+    return STATUS_OK, -1, 0.0, any_over
+
+
 class LineSessions:
     """Advances a step's clusters in ``parts`` on the threads of ``threads`` (one part each).
 
@@ -131,8 +148,12 @@ class LineSessions:
         if len(self.parts) == 1:
             x, v, a, h_next, rates, skips, fu, fa, zeta = (arr.copy() for arr in starts)
             ends = np.empty((ar.node_start.shape[0], 2, 3))
-            self._serve_here(ar, x, v, a, h_next, rates, skips, p0, v0, p1, v1, cur_d, cur_s, wg, f0, f1, s0, s1, fu,
-                             fa, zeta, work_arrays, state_work, status, where, per_cluster, extremes, ends)
+            here = self._here
+            here[REQUEST] = 1
+            here[DONE] = 0
+            serve_part(here, 0, self._params, 0, status.shape[0], 0, ar, x, v, a, h_next, rates, skips, p0, v0, p1, v1,
+                       cur_d, cur_s, wg, f0, f1, s0, s1, fu, fa, zeta, work_arrays, state_work, status, where,
+                       per_cluster, extremes, ends, self._over)
             results = (x, v, a, h_next, rates, skips, fu, fa, zeta, ends)
         else:
             inputs = (*starts, p0, v0, p1, v1, cur_d, cur_s, f0, f1, s0, s1)
@@ -147,12 +168,7 @@ class LineSessions:
                     np.copyto(b, i)
             self.threads.run_bound(partial(self._serve_here, *self._own), serve_part, self._bound)
             results = tuple(self._buffers[k].copy() for k in _RESULTS)
-        counters += per_cluster.sum(axis=0)
-        failed = np.flatnonzero(status)
-        if failed.size:
-            q = int(failed[0])
-            return int(status[q]), q, float(where[q]), False, results
-        return STATUS_OK, -1, 0.0, bool(self._over.any()), results
+        return (*step_outcome(counters, per_cluster, status, where, self._over), results)
 
     def _serve_here(self, *arrays) -> None:
         """One request of :func:`serve_part` on this thread for the first part (it returns after it)."""
@@ -175,6 +191,7 @@ class LineSessions:
         serve_part(ctl, 0, self._params, 0, 0, 0, ar, x, v, a, h_next, rates, skips, p, p, p, p, cur_d, cur_s, wg, f0,
                    f0, s0, s0, fu, fa, zeta, work_arrays, state_work, status, where, per_cluster, extremes, ends,
                    self._over)
+        step_outcome(np.zeros(4, dtype=np.int64), per_cluster[:0], status[:0], where[:0], self._over[:0])
 
     def _bind(self, inputs: tuple, fixed: tuple, n_chains: int) -> None:
         """New buffers (copies of ``inputs`` and the end reactions) and the workers' argument tuples."""
