@@ -52,8 +52,7 @@ ADVANCE = "mooring advance (gen.-alpha Newton, kinematics; end reactions and lim
 
 #: cProfile groups: (label, substring of the function's file or name), first match wins.
 GROUPS = (
-    ("mooring kernel advance", "serve_part"),  # the step's kernel (bound_step)
-    ("mooring kernel advance", "advance"),
+    ("mooring kernel advance", "advance"),  # advance_part, advance_clusters
     ("mooring kernel end_reactions / line_extremes", "end_reactions"),
     ("mooring kernel end_reactions / line_extremes", "line_extremes"),
     ("hull kernel hull_step (wave filters, RK4)", "hull_step"),
@@ -127,12 +126,11 @@ def profile_cores(duration: float, threads: int = 1) -> tuple[dict, object, obje
 
     import fmus.hull.core.model as hull_model
     import fmus.mooring.core.model as mooring_model
-    from fmus.mooring.core.bound_step import LineSessions
 
     timers = Timers()
-    originals = (hull_model.hull_step, LineSessions.advance)
+    originals = (hull_model.hull_step, mooring_model.advance_lines)
     hull_model.hull_step = timers.wrap(HULL_KERNEL, originals[0])
-    LineSessions.advance = timers.wrap(ADVANCE, originals[1])
+    mooring_model.advance_lines = timers.wrap(ADVANCE, originals[1])
     captured = {}
     step_m, out_m = mooring_model.MooringModel.step, mooring_model.MooringModel.outputs
     step_h = hull_model.HullModel.step
@@ -155,7 +153,7 @@ def profile_cores(duration: float, threads: int = 1) -> tuple[dict, object, obje
         timing: dict = {}
         wall, _ = run_cores(duration, timing, threads=threads)
     finally:
-        hull_model.hull_step, LineSessions.advance = originals
+        hull_model.hull_step, mooring_model.advance_lines = originals
         mooring_model.MooringModel.step, mooring_model.MooringModel.outputs = step_m, out_m
         hull_model.HullModel.step = step_h
         WaveModel.outputs = out_w

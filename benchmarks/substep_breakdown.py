@@ -5,7 +5,7 @@
 
 The 12-line DDMS system (the mooring FMU's defaults, wave kinematics on) follows the prescribed
 surge/heave motion of benchmarks/mooring_vs_moordyn.py for ``--steps`` 0.2-s steps; the
-arguments of the last step's advance (``bound_step.LineSessions.advance``) are kept, and one sub-step of each of the 12
+arguments of the last step's advance (``macro_step.advance_lines``) are kept, and one sub-step of each of the 12
 lines is then run ``--repeat`` times from that state by a copy of ``substep.newton_substep`` with
 ``clock_gettime`` between its pieces (called through ctypes from the compiled code, ~30 ns per
 reading). Prints the time per line and piece and the first Newton correction and the chord
@@ -29,7 +29,7 @@ sys.path[:0] = [str(HERE.parent), str(HERE)]
 from kernel_ab import DT, model_of  # noqa: E402
 from mooring_vs_moordyn import Motion  # noqa: E402
 
-from fmus.mooring.core import bound_step  # noqa: E402
+from fmus.mooring.core import model as mooring_model  # noqa: E402
 from fmus.mooring.core.integrator import _cluster_nodes  # noqa: E402
 from fmus.mooring.core.substep import (  # noqa: E402
     ENV_BEDTOP,
@@ -140,16 +140,16 @@ def run(nrep, D, T, buf, A, x0, v0_, a0):
             tot += now(buf) - t0
     return tot
 def captured_step(steps: int) -> tuple:
-    """The arguments of the step's advance (``bound_step.LineSessions.advance``) at the start of the
-    last of ``steps`` steps."""
-    real = bound_step.LineSessions.advance
+    """The arguments of the step's advance (``macro_step.advance_lines`` after its threads, parts
+    and outcomes) at the start of the last of ``steps`` steps."""
+    real = mooring_model.advance_lines
     seen = {}
 
-    def keep(self, *args):
-        seen["args"] = [a.copy() if isinstance(a, np.ndarray) else a for a in args]
-        return real(self, *args)
+    def keep(*args):
+        seen["args"] = [a.copy() if isinstance(a, np.ndarray) else a for a in args[3:]]
+        return real(*args)
 
-    bound_step.LineSessions.advance = keep
+    mooring_model.advance_lines = keep
     try:
         model, base, state, _ = model_of("fmus")
         t = np.arange(steps + 1) * DT
@@ -160,7 +160,7 @@ def captured_step(steps: int) -> tuple:
             p1, v1 = base + disp[k + 1], np.broadcast_to(vel[k + 1], base.shape)
             state = model.step(t[k], DT, p0, v0, p1, v1, None, state, eta_preview=float(eta[k + 1, 2] / 0.3))
     finally:
-        bound_step.LineSessions.advance = real
+        mooring_model.advance_lines = real
     return tuple(seen["args"][:40])  # up to state_work
 
 

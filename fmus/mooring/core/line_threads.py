@@ -24,7 +24,6 @@ import os
 import threading
 import weakref
 from collections.abc import Callable, Sequence
-from functools import partial
 
 import numpy as np
 from llvmlite import ir
@@ -41,106 +40,30 @@ SPIN = 5000
 
 
 @intrinsic
-def watch(typingctx, flags, index):
-    """sched_yield(), then flags[index] read with an acquire load (never hoisted out of a loop).
+def _watch(typingctx, flag):
+    """sched_yield(), then flag[0] read with an acquire load (never hoisted out of a loop).
 
     sched_yield is declared by name in the compiled code (resolved in the process like the C
-    library's maths functions), so the kernels using it can be cached.
+    library's maths functions), so the kernel can be cached.
     """
-    sig = types.int64(flags, index)
+    sig = types.int64(flag)
 
     def codegen(context, builder, signature, args):
-        ptr = _element_pointer(context, builder, signature, args)
+        ary = context.make_array(signature.args[0])(context, builder, args[0])
         yield_fn = cgutils.get_or_insert_function(builder.module, ir.FunctionType(ir.IntType(32), []),
                                                   "sched_yield")
         builder.call(yield_fn, [])
-        return builder.load_atomic(ptr, "acquire", 8)
+        return builder.load_atomic(ary.data, "acquire", 8)
 
     return sig, codegen
-
-
-@intrinsic
-def load_acquire(typingctx, flags, index):
-    """flags[index] read with an acquire load (what was written before its release store is seen)."""
-    sig = types.int64(flags, index)
-
-    def codegen(context, builder, signature, args):
-        return builder.load_atomic(_element_pointer(context, builder, signature, args), "acquire", 8)
-
-    return sig, codegen
-
-
-@intrinsic
-def store_release(typingctx, flags, index, value):
-    """flags[index] = value with a release store (what was written before is seen by an acquire load of it)."""
-    sig = types.void(flags, index, value)
-
-    def codegen(context, builder, signature, args):
-        ptr = _element_pointer(context, builder, signature, args)
-        builder.store_atomic(context.cast(builder, args[2], signature.args[2], types.int64), ptr, "release", 8)
-        return context.get_dummy_value()
-
-    return sig, codegen
-
-
-@intrinsic
-def compare_and_set(typingctx, flags, index, expected, value):
-    """flags[index] = value if flags[index] == expected, atomically (sequentially consistent); whether it was set."""
-    sig = types.boolean(flags, index, expected, value)
-
-    def codegen(context, builder, signature, args):
-        ptr = _element_pointer(context, builder, signature, args)
-        old = context.cast(builder, args[2], signature.args[2], types.int64)
-        new = context.cast(builder, args[3], signature.args[3], types.int64)
-        return builder.extract_value(builder.cmpxchg(ptr, old, new, "seq_cst", "seq_cst"), 1)
-
-    return sig, codegen
-
-
-def _element_pointer(context, builder, signature, args):
-    """Pointer to element args[1] of the int64 array args[0] (no bounds check: the callers' indices are constants)."""
-    ary = context.make_array(signature.args[0])(context, builder, args[0])
-    index = context.cast(builder, args[1], signature.args[1], types.intp)
-    return builder.gep(ary.data, [index])
 
 
 @njit(nogil=True, cache=True)
 def _spin(flag, limit):
     """Wait, without the GIL, until flag[0] is set or ``limit`` sched_yield calls have passed."""
     n = 0
-    while watch(flag, 0) == 0 and n < limit:
+    while _watch(flag) == 0 and n < limit:
         n += 1
-
-
-#: Slots of a worker's control array (int64) in a bound session (:meth:`LineThreads.run_bound`):
-#: the generation of the last request and of the last finished one.
-REQUEST = 0
-DONE = 1
-#: Values of the REQUEST slot: the worker left its session (idle) or is told to leave it; of the
-#: DONE slot: the session's loop raised (the exception is the worker's task error).
-CLOSED = -1
-STOP = -2
-FAILED = -3
-
-
-@njit(nogil=True, cache=True)
-def _exchange(ctl, index, expected, value):
-    """:func:`compare_and_set` from Python."""
-    return compare_and_set(ctl, index, expected, value)
-
-
-@njit(nogil=True, cache=True)
-def _publish(ctl, index, value):
-    """:func:`store_release` from Python."""
-    store_release(ctl, index, value)
-
-
-@njit(nogil=True, cache=True)
-def await_done(ctl, generation):
-    """Wait, without the GIL, until the worker finished request ``generation`` or its session failed."""
-    done = load_acquire(ctl, DONE)
-    while done != generation and done != FAILED:
-        done = watch(ctl, DONE)
 
 
 #: Most threads a model may use (more than the machine's cores only adds hand-over cost).
@@ -159,9 +82,6 @@ class _Worker:
         self._error: BaseException | None = None
         self._stopping = False
         self._flag = np.zeros(1, dtype=np.int64)  # 1: a task is waiting (read without the GIL)
-        self._ctl = np.zeros(2, dtype=np.int64)  # REQUEST, DONE of a bound session
-        self._generation = 0  # of the last request posted
-        self._session: tuple | None = None  # (serve, args) of the session a task of this worker runs
         self.thread = threading.Thread(target=self._loop, name=name, daemon=True)
         self.thread.start()
 
@@ -201,56 +121,7 @@ class _Worker:
             except BaseException as exc:  # a signal handler raised while we waited: wait on
                 interrupted = exc
 
-    def post(self, serve: Callable[..., None], args: tuple) -> None:
-        """Post one request to the bound session ``serve(ctl, SPIN, *args)``, starting it if needed.
-
-        A session runs as one task: a compiled, GIL-free loop that serves every request posted to
-        its control array ``ctl`` with the same arguments (the caller passes the same ``args``
-        object while they stay the same arrays), and leaves after SPIN polls without one.
-        """
-        ctl = self._ctl
-        generation = self._generation + 1
-        if self._session is not None:
-            if self._session[0] is serve and self._session[1] is args \
-                    and _exchange(ctl, REQUEST, self._generation, generation):
-                self._generation = generation
-                return
-            self.end_session()
-        ctl[DONE] = self._generation
-        ctl[REQUEST] = generation  # plain stores: the session's task starts after the lock hand-off
-        self._session = (serve, args)
-        self.submit(partial(self._serve, serve, args))
-        self._generation = generation
-
-    def _serve(self, serve: Callable[..., None], args: tuple) -> None:
-        try:
-            serve(self._ctl, SPIN, *args)
-        except BaseException:
-            _publish(self._ctl, DONE, FAILED)  # the caller waits for this
-            raise
-
-    def finish(self) -> tuple[BaseException | None, BaseException | None]:
-        """Wait until the last posted request is done; returns as :meth:`wait` (errors end the session)."""
-        await_done(self._ctl, self._generation)
-        if self._ctl[DONE] == FAILED:
-            self._session = None
-            return self.wait()
-        return None, None
-
-    def end_session(self) -> None:
-        """Make the session's task leave its loop (if it has not left already) and wait for it."""
-        if self._session is None:
-            return
-        ctl = self._ctl
-        while True:
-            request = int(ctl[REQUEST])
-            if request == CLOSED or _exchange(ctl, REQUEST, request, STOP):
-                break
-        self._session = None
-        self.wait()  # the session's errors were reported by finish()
-
     def stop(self) -> None:
-        self.end_session()
         self._stopping = True
         self._flag[0] = 1
         self._go.release()
@@ -309,33 +180,6 @@ class LineThreads:
             errors.append(exc)
         for worker in self._workers[: len(others)]:
             error, interrupted = worker.wait()
-            errors += [e for e in (error, interrupted) if e is not None]
-        if errors:
-            raise errors[0]
-
-    def run_bound(self, own: Callable[[], None], serve: Callable[..., None], bound: Sequence[tuple]) -> None:
-        """Run ``own()`` here while worker k serves one request of its bound session with ``bound[k]``.
-
-        ``serve(ctl, limit, *bound[k])`` is a compiled, GIL-free loop (``nogil=True``) that waits
-        for requests on its control array with :func:`watch`, serves each (its arguments hold
-        the step's inputs and receive its results), then ``store_release(ctl, DONE, request)``,
-        and returns when ``ctl[REQUEST]`` is STOP or after ``limit`` idle polls (after
-        ``compare_and_set(ctl, REQUEST, last, CLOSED)`` succeeded). While a worker stays in its
-        session a step costs no GIL hand-over, thread wake-up or argument unboxing on that
-        worker; the caller must pass the same tuple objects (same arrays) to stay in it, and may
-        change the arrays' contents only between calls. Errors as in :meth:`run`.
-        """
-        require(1 <= len(bound) + 1 <= self.n_threads, "tasks", len(bound) + 1, f"1 to {self.n_threads} (the threads)")
-        self._ensure_workers(len(bound))
-        for worker, args in zip(self._workers, bound, strict=False):
-            worker.post(serve, args)
-        errors: list[BaseException] = []
-        try:
-            own()
-        except BaseException as exc:
-            errors.append(exc)
-        for worker in self._workers[: len(bound)]:
-            error, interrupted = worker.finish()
             errors += [e for e in (error, interrupted) if e is not None]
         if errors:
             raise errors[0]

@@ -3,17 +3,21 @@
 Calling a numba kernel from Python unboxes its ``ChainArrays`` argument (35 arrays), which costs
 tens of microseconds; the model used to make three such calls per step (the advance, the overload
 check, the end reactions for the outputs). :func:`advance_part` makes them one call for a range of
-clusters, run by :mod:`fmus.mooring.core.bound_step` on one thread or on several
-(:mod:`fmus.mooring.core.line_threads`): every cluster, chain, line and node is computed by
+clusters: all of them on one thread, or one range per thread
+(:mod:`fmus.mooring.core.line_threads`); every cluster, chain, line and node is computed by
 exactly one range, with the same arithmetic, so the results are the same bits for any split.
+:func:`step_outcome` then gathers the counters and the first failure in one more call.
+:func:`load_step_kernels` loads both (from numba's cache) before the first step.
 """
 
 from __future__ import annotations
 
+from functools import partial
+
 import numpy as np
 from numba import njit
 
-from fmus.mooring.core.integrator import advance_clusters, end_kinematics, end_reactions
+from fmus.mooring.core.integrator import STATUS_OK, advance_clusters, end_kinematics, end_reactions
 from fmus.mooring.core.limits import line_extremes
 
 
@@ -35,6 +39,92 @@ def advance_part(q_lo, q_hi, ar, x, v, a, span, h_next, rates, skips, h_max, h_m
     s_ratio, s_elem, t_ratio, t_elem, strain, force = extremes
     over[part] = line_extremes(ar, x, v, s_ratio, s_elem, t_ratio, t_elem, strain, force, q_lo, q_hi)
     end_reactions(ar, x, v, cur_d, cur_s, fu, fa, zeta, ends, q_lo, q_hi)
+
+
+def advance_lines(threads, parts, outcomes, ar, x, v, a, span, h_next, rates, skips, h_max, h_min, p0, v0, p1, v1,
+                  cur_d, cur_s, wg, f0, f1, s0, s1, kin_t0, ramp_time, fu, fa, zeta, am, af, beta, gamma, lumped, xtol,
+                  max_iter, skip, atol, rtol, ttol, counters, work_arrays, state_work, extremes, ends):
+    """Advance the clusters over a macro step, those in ``parts`` on the threads of ``threads``,
+    then measure the new state.
+
+    Parameters
+    ----------
+    threads : LineThreads
+        :class:`fmus.mooring.core.line_threads.LineThreads` with at least ``len(parts)`` threads.
+    parts : list of (first, stop)
+        Contiguous ranges of clusters covering all of them, one per thread
+        (:func:`fmus.mooring.core.line_threads.split_clusters`); one range: one compiled call on
+        this thread.
+    outcomes : tuple
+        ``integrator.cluster_outcomes(n_clusters)``, reused from step to step.
+    ar, x, ..., state_work
+        As :func:`fmus.mooring.core.integrator.advance` (x, v, a, h_next, rates, skips, fu, fa,
+        zeta are advanced in place).
+    extremes : tuple
+        Output buffers of :func:`fmus.mooring.core.limits.line_extremes` (strain_ratio,
+        strain_elem, tension_ratio, tension_elem, strain, force).
+    ends : ndarray, shape (n_chains, 2, 3)
+        Output: force of each chain on its two end points [N] at the end of the step.
+
+    Returns
+    -------
+    status, cluster, tau
+        As :func:`fmus.mooring.core.integrator.advance`: the lowest-numbered failing cluster.
+    over : bool
+        Whether any line is beyond a limit at the end of the step (False if the step failed).
+    The same bits for any ``parts`` (the counters are integers summed over the clusters).
+    """
+    status, where, per_cluster = outcomes
+    per_cluster[:] = 0  # the clusters add their counts of this step
+    over = np.zeros(len(parts), dtype=np.bool_)
+    common = (ar, x, v, a, span, h_next, rates, skips, h_max, h_min, p0, v0, p1, v1, cur_d, cur_s, wg, f0, f1, s0, s1,
+              kin_t0, ramp_time, fu, fa, zeta, am, af, beta, gamma, lumped, xtol, max_iter, skip, atol, rtol, ttol,
+              work_arrays, state_work, status, where, per_cluster, extremes, ends, over)
+    if len(parts) == 1:
+        advance_part(0, status.shape[0], *common, 0)
+    else:
+        threads.run([partial(advance_part, first, stop, *common, k) for k, (first, stop) in enumerate(parts)])
+    return step_outcome(counters, per_cluster, status, where, over)
+
+
+@njit(cache=True)
+def step_outcome(counters, per_cluster, status, where, over):
+    """After every range ran: the step's counters added (integers), then (status, cluster, time of
+    the failure) of the lowest-numbered failing cluster, else (STATUS_OK, -1, 0.0), and whether any
+    line is beyond a limit (False if a cluster failed)."""
+    for q in range(per_cluster.shape[0]):
+        for j in range(per_cluster.shape[1]):
+            counters[j] += per_cluster[q, j]
+    for q in range(status.shape[0]):
+        if status[q] != STATUS_OK:
+            return status[q], q, where[q], False
+    any_over = False
+    for k in range(over.shape[0]):
+        any_over = any_over or over[k]
+    return STATUS_OK, -1, 0.0, any_over
+
+
+def load_step_kernels(outcomes, ar, state, wg, lumped, max_iter, work_arrays, state_work, extremes, limit_sq):
+    """Load the step's compiled kernels (from numba's cache) now instead of at the first step.
+
+    :func:`advance_part` is called with the step's argument types (``state``: a
+    :class:`~fmus.mooring.core.state.MooringState`; the other arguments as for
+    :func:`advance_lines`) on an empty range of clusters, which changes nothing, and
+    :func:`step_outcome` and :func:`motion_suspect` on arrays they do not change. numba loads a
+    cached kernel at its first call: about 0.1 s for these, which fell on the first step before
+    (docs/performance.md, item 18).
+    """
+    status, where, per_cluster = outcomes
+    over = np.zeros(1, dtype=np.bool_)
+    cp, f0, s0, t = state.coupled_positions, state.wave_field, state.wave_surface, 0.0
+    motion_suspect(cp, cp, cp, cp, limit_sq)
+    ends = np.empty((ar.node_start.shape[0], 2, 3))
+    advance_part(0, 0, ar, state.positions, state.velocities, state.accelerations, t, state.substeps,
+                 state.newton_rates, state.newton_skips, t, t, cp, cp, cp, cp, state.current_depths,
+                 state.current_speeds, wg, f0, f0, s0, s0, t, t, state.fluid_velocity, state.fluid_acceleration,
+                 state.surface, t, t, t, t, lumped, t, max_iter, t, t, t, t, work_arrays, state_work, status, where,
+                 per_cluster, extremes, ends, over, 0)
+    step_outcome(np.zeros(4, dtype=np.int64), per_cluster[:0], status[:0], where[:0], over[:0])
 
 
 @njit(cache=True)

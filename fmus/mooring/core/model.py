@@ -21,7 +21,6 @@ import numpy as np
 
 from fmus.common.current import CurrentProfile
 from fmus.common.errors import ConvergenceError, ParameterError, require
-from fmus.mooring.core.bound_step import LineSessions
 from fmus.mooring.core.initial import first_guess
 from fmus.mooring.core.integrator import (
     STATUS_NO_CONVERGENCE,
@@ -39,7 +38,7 @@ from fmus.mooring.core.kernels import ENV_DRAG_R, ENV_SMOOTH, GAUSS_R, NODES_R, 
 from fmus.mooring.core.kinematics_grid import empty_grid
 from fmus.mooring.core.limits import JUMP_FRACTION, FairleadJumpError, line_extremes, warn_overloads
 from fmus.mooring.core.line_threads import LineThreads, split_clusters
-from fmus.mooring.core.macro_step import motion_suspect, scatter_end_forces
+from fmus.mooring.core.macro_step import advance_lines, load_step_kernels, motion_suspect, scatter_end_forces
 from fmus.mooring.core.state import MooringOutputs, MooringState
 from fmus.mooring.core.system import MooringSystem, PointKind
 from fmus.mooring.core.topology import build_topology
@@ -190,7 +189,6 @@ class MooringModel:
         ptr, chains, counts = self.arrays.cluster_ptr, self.arrays.cluster_chains, self.arrays.node_count
         nodes = [int(counts[chains[ptr[q]:ptr[q + 1]]].sum()) for q in range(self.n_clusters)]
         self._parts = split_clusters(nodes, threads)
-        self._lines = LineSessions(self._threads, self._parts, self._outcomes)
 
     @property
     def threads(self) -> int:
@@ -365,19 +363,9 @@ class MooringModel:
             eta_buffer=np.array([float(eta_preview)]) if self.wave_params is not None else np.zeros(0),
             wave_field=self._no_field[0].copy(), wave_surface=self._no_field[1].copy(), overload=np.zeros(n_lines),
             overload_active=np.zeros(n_lines))
-        self._load_step_kernels(state)
+        load_step_kernels(self._outcomes, self.arrays, state, self._grid, self.lumped, self.max_iter, self._work,
+                          self._state_work, self._extreme_buffers, self._jump_limit_sq)
         return self._check_limits(state)
-
-    def _load_step_kernels(self, state: MooringState) -> None:
-        """Load the step's compiled kernels now (numba loads a cached kernel at its first call: about
-        0.1 s, which would otherwise fall on the first step); no array is changed."""
-        cp = state.coupled_positions
-        motion_suspect(cp, cp, cp, cp, self._jump_limit_sq)
-        self._lines.load_kernels(self.arrays, state.positions, state.velocities, state.accelerations, state.substeps,
-                                 state.newton_rates, state.newton_skips, cp, state.current_depths,
-                                 state.current_speeds, self._grid, state.wave_field, state.wave_surface,
-                                 state.fluid_velocity, state.fluid_acceleration, state.surface, self._work,
-                                 self._state_work, self._extreme_buffers)
 
     def _statics(self, x: np.ndarray, cur_d: np.ndarray, cur_s: np.ndarray, rtol: float, max_iter: int,
                  time: float) -> np.ndarray:
@@ -481,6 +469,15 @@ class MooringModel:
         cur_d, cur_s = self._current_arrays(current)
         require(dt / self.dt_max <= MAX_SUBSTEPS * (1.0 + 1e-9), "dt_max", self.dt_max,
                 f">= {dt / MAX_SUBSTEPS:.3g} s for a step of {dt:g} s (at most {MAX_SUBSTEPS} sub-steps per step)")
+        x = state.positions.copy()
+        v = state.velocities.copy()
+        a = state.accelerations.copy()
+        fu = state.fluid_velocity.copy()
+        fa = state.fluid_acceleration.copy()
+        zeta = state.surface.copy()
+        substeps = state.substeps.copy()
+        rates = state.newton_rates.copy()
+        skips = state.newton_skips.copy()
         field0, surface0 = state.wave_field, state.wave_surface
         if self.wave_params is not None:
             if eta_preview is None or not np.isfinite(eta_preview):
@@ -507,12 +504,13 @@ class MooringModel:
             grid, ramp = self._grid, 0.0
         am, af, beta, gamma = self.alpha
         h_max = min(self.dt_max, float(dt))
-        status, cluster, tau, any_over, (x, v, a, substeps, rates, skips, fu, fa, zeta, ends) = self._lines.advance(
-            self.arrays, state.positions, state.velocities, state.accelerations, float(dt), state.substeps,
-            state.newton_rates, state.newton_skips, h_max, min(self.h_min, h_max), *arrays, cur_d, cur_s, grid, field0,
-            field, surface0, surface, float(t), ramp, state.fluid_velocity, state.fluid_acceleration, state.surface,
-            am, af, beta, gamma, self.lumped, self.xtol, self.max_iter, self.newton_check_skip, self.error_atol,
-            self.error_rtol, self.error_ttol, self.counters, self._work, self._state_work, self._extreme_buffers)
+        ends = np.empty((len(self.topology.chains), 2, 3))
+        status, cluster, tau, any_over = advance_lines(
+            self._threads, self._parts, self._outcomes, self.arrays, x, v, a, float(dt), substeps, rates, skips,
+            h_max, min(self.h_min, h_max), *arrays, cur_d, cur_s, grid, field0, field, surface0, surface, float(t),
+            ramp, fu, fa, zeta, am, af, beta, gamma, self.lumped, self.xtol, self.max_iter, self.newton_check_skip,
+            self.error_atol, self.error_rtol, self.error_ttol, self.counters, self._work, self._state_work,
+            self._extreme_buffers, ends)
         if status != STATUS_OK:
             raise ConvergenceError(f"mooring step failed on line(s) {self.cluster_lines(cluster)}: "
                                    f"{_REASONS[status]} at the smallest sub-step {self.h_min:.3g} s", time=t + tau)

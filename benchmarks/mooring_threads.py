@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """The mooring step on 1 and 2 threads, the core and the FMU, this checkout against a base one.
 
-    python benchmarks/line_sessions.py [--base DIR] [--repeat 3] [--duration 100]
+    python benchmarks/mooring_threads.py [--base DIR] [--repeat 3] [--duration 100]
 
 For each checkout (``--base DIR``: ``git archive`` of the base revision unpacked, its FMUs built
 there with ``python build_fmus.py``; and this one), each in a fresh process, alternately,
