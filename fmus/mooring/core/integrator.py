@@ -41,8 +41,8 @@ from fmus.mooring.core.substep import (
 from fmus.mooring.core.topology import NODE_COUPLED, NODE_FIXED, NODE_FREE
 
 __all__ = ["STATUS_NO_CONVERGENCE", "STATUS_NOT_FINITE", "STATUS_OK", "STATUS_SINGULAR", "STATUS_STEP_TOO_SMALL",
-           "advance", "advance_clusters", "cluster_outcomes", "end_kinematics", "end_reactions", "finish_advance",
-           "hermite", "state_work", "static_solve", "work_arrays"]
+           "advance_clusters", "cluster_outcomes", "end_kinematics", "end_reactions", "hermite", "state_work",
+           "static_solve", "work_arrays"]
 
 # The clusters' loop is written for prange but compiled serial (parallel=False): with numba's TBB
 # layer (chosen when libtbb is installed, as for Ecos) a process spun for ever at exit, and the
@@ -260,67 +260,13 @@ def _advance_cluster(ar, q, x, v, a, span, h_next, rates, skips, h_max, h_min, p
 def advance_clusters(q_lo, q_hi, ar, x, v, a, span, h_next, rates, skips, h_max, h_min, p0, v0, p1, v1, cur_d, cur_s,
                      wg, f0, f1, s0, s1, kin_t0, ramp_time, fu, fa, zeta, am, af, beta, gamma, lumped, xtol, max_iter,
                      skip, atol, rtol, ttol, work_arrays, state_work, status, where, per_cluster):
-    """Advance clusters ``q_lo .. q_hi - 1`` over the macro step (the arguments of :func:`advance`).
-
-    Their outcome goes to their rows of ``status`` (int64), ``where`` (the time of a failure [s])
-    and ``per_cluster`` (counters, shape (n_clusters, 4)); nothing else is shared between
-    clusters, so disjoint ranges can run on different threads at the same time (the GIL is
-    released).
-    """
-    for q in prange(q_lo, q_hi):
-        st, tau = _advance_cluster(ar, q, x, v, a, span, h_next, rates, skips, h_max, h_min, p0, v0, p1, v1, cur_d,
-                                   cur_s, wg, f0, f1, s0, s1, kin_t0, ramp_time, fu, fa, zeta, am, af, beta, gamma,
-                                   lumped, xtol, max_iter, skip, atol, rtol, ttol, per_cluster, work_arrays,
-                                   state_work)
-        status[q] = st
-        where[q] = tau
-
-
-@njit(cache=True, nogil=True)
-def end_kinematics(ar, q_lo, q_hi, x, span, wg, f0, f1, s0, s1, kin_t0, ramp_time, fu, fa, zeta):
-    """Node wave kinematics at the end of the step (for the outputs) of clusters q_lo .. q_hi - 1."""
-    if wg.meta[META_ON] == 0.0:
-        return
-    ramp = 1.0
-    if ramp_time > 0.0:
-        ramp = min(max((kin_t0 + span) / ramp_time, 0.0), 1.0)
-    for q in range(q_lo, q_hi):
-        lo, hi = _cluster_nodes(ar, q)
-        node_kinematics(wg, f0, f1, s0, s1, 1.0, span, ramp, x, lo, hi, fu, fa, zeta)
-
-
-@njit(cache=True, nogil=True)
-def finish_advance(ar, x, span, wg, f0, f1, s0, s1, kin_t0, ramp_time, fu, fa, zeta, counters, status, where,
-                   per_cluster):
-    """After every cluster ran (:func:`advance_clusters`): counters summed in cluster order, the
-    lowest-numbered failure, the node kinematics at the end of the step; returns as :func:`advance`."""
-    n_clusters = status.shape[0]
-    for q in range(n_clusters):
-        for j in range(4):
-            counters[j] += per_cluster[q, j]
-    for q in range(n_clusters):
-        if status[q] != STATUS_OK:
-            return status[q], q, where[q]
-    end_kinematics(ar, 0, n_clusters, x, span, wg, f0, f1, s0, s1, kin_t0, ramp_time, fu, fa, zeta)
-    return STATUS_OK, -1, 0.0
-
-
-def cluster_outcomes(n_clusters: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """The ``status``, ``where`` and ``per_cluster`` arrays of :func:`advance_clusters`, zeroed."""
-    return (np.zeros(n_clusters, dtype=np.int64), np.zeros(n_clusters), np.zeros((n_clusters, 4), dtype=np.int64))
-
-
-@njit(cache=True, nogil=True)
-def advance(ar, x, v, a, span, h_next, rates, skips, h_max, h_min, p0, v0, p1, v1, cur_d, cur_s, wg, f0, f1, s0, s1,
-            kin_t0, ramp_time, fu, fa, zeta, am, af, beta, gamma, lumped, xtol, max_iter, skip, atol, rtol, ttol,
-            counters, work_arrays, state_work):
-    """Advance all clusters over one macro step of length ``span``, in turn, in this thread.
+    """Advance clusters ``q_lo .. q_hi - 1`` over one macro step of length ``span``, in turn.
 
     The clusters are independent over a macro step (the coupled points' motion is given): each
-    works on its own rows of every array (:func:`_advance_cluster`), so they can also be split
-    over threads (:func:`advance_clusters` per range of clusters, then :func:`finish_advance`;
-    :mod:`fmus.mooring.core.line_threads`) with the same bits; the failing cluster reported is
-    the lowest-numbered one.
+    works on its own rows of every array (:func:`_advance_cluster`); their outcomes go to their
+    rows of ``status``, ``where`` and ``per_cluster``. Nothing else is shared between clusters, so
+    disjoint ranges can run on different threads at the same time (the GIL is released) with the
+    same bits (:func:`fmus.mooring.core.macro_step.advance_lines`).
 
     Parameters
     ----------
@@ -363,28 +309,39 @@ def advance(ar, x, v, a, span, h_next, rates, skips, h_max, h_min, p0, v0, p1, v
     ttol : float
         Error control: tolerance of the tension error relative to the cluster's largest tension
         (0: no tension measure).
-    counters : ndarray, shape (4,) int64
-        Incremented: Newton iterations, sub-steps, rejected sub-steps, failed Newton solves.
     work_arrays, state_work : tuple
         Scratch from :func:`work_arrays` and :func:`state_work`.
-
-    Returns
-    -------
-    status : int
-    cluster : int
-        Failing cluster (-1 if none).
-    tau : float
-        Time since the start of the macro step where it failed [s].
+    status, where : ndarray, shape (n_clusters,) (int64, float)
+        Output per cluster: its status (STATUS_OK or the reason it failed) and the time since the
+        start of the macro step where it failed [s].
+    per_cluster : ndarray, shape (n_clusters, 4) int64
+        Incremented per cluster: Newton iterations, sub-steps, rejected sub-steps, failed Newton solves.
     """
-    n_clusters = ar.cluster_ptr.shape[0] - 1
-    status = np.zeros(n_clusters, dtype=np.int64)
-    where = np.zeros(n_clusters)
-    per_cluster = np.zeros((n_clusters, 4), dtype=np.int64)
-    advance_clusters(0, n_clusters, ar, x, v, a, span, h_next, rates, skips, h_max, h_min, p0, v0, p1, v1, cur_d, cur_s,
-                     wg, f0, f1, s0, s1, kin_t0, ramp_time, fu, fa, zeta, am, af, beta, gamma, lumped, xtol, max_iter,
-                     skip, atol, rtol, ttol, work_arrays, state_work, status, where, per_cluster)
-    return finish_advance(ar, x, span, wg, f0, f1, s0, s1, kin_t0, ramp_time, fu, fa, zeta, counters, status, where,
-                          per_cluster)
+    for q in prange(q_lo, q_hi):
+        st, tau = _advance_cluster(ar, q, x, v, a, span, h_next, rates, skips, h_max, h_min, p0, v0, p1, v1, cur_d,
+                                   cur_s, wg, f0, f1, s0, s1, kin_t0, ramp_time, fu, fa, zeta, am, af, beta, gamma,
+                                   lumped, xtol, max_iter, skip, atol, rtol, ttol, per_cluster, work_arrays,
+                                   state_work)
+        status[q] = st
+        where[q] = tau
+
+
+@njit(cache=True, nogil=True)
+def end_kinematics(ar, q_lo, q_hi, x, span, wg, f0, f1, s0, s1, kin_t0, ramp_time, fu, fa, zeta):
+    """Node wave kinematics at the end of the step (for the outputs) of clusters q_lo .. q_hi - 1."""
+    if wg.meta[META_ON] == 0.0:
+        return
+    ramp = 1.0
+    if ramp_time > 0.0:
+        ramp = min(max((kin_t0 + span) / ramp_time, 0.0), 1.0)
+    for q in range(q_lo, q_hi):
+        lo, hi = _cluster_nodes(ar, q)
+        node_kinematics(wg, f0, f1, s0, s1, 1.0, span, ramp, x, lo, hi, fu, fa, zeta)
+
+
+def cluster_outcomes(n_clusters: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The ``status``, ``where`` and ``per_cluster`` arrays of :func:`advance_clusters`, zeroed."""
+    return (np.zeros(n_clusters, dtype=np.int64), np.zeros(n_clusters), np.zeros((n_clusters, 4), dtype=np.int64))
 
 
 @njit(cache=True)

@@ -57,9 +57,11 @@ def advance_lines(threads, parts, outcomes, ar, x, v, a, span, h_next, rates, sk
         this thread.
     outcomes : tuple
         ``integrator.cluster_outcomes(n_clusters)``, reused from step to step.
-    ar, x, ..., state_work
-        As :func:`fmus.mooring.core.integrator.advance` (x, v, a, h_next, rates, skips, fu, fa,
-        zeta are advanced in place).
+    ar, x, ..., ttol, work_arrays, state_work
+        As :func:`fmus.mooring.core.integrator.advance_clusters` (x, v, a, h_next, rates, skips, fu,
+        fa, zeta are advanced in place).
+    counters : ndarray, shape (4,) int64
+        Incremented: Newton iterations, sub-steps, rejected sub-steps, failed Newton solves.
     extremes : tuple
         Output buffers of :func:`fmus.mooring.core.limits.line_extremes` (strain_ratio,
         strain_elem, tension_ratio, tension_elem, strain, force).
@@ -69,7 +71,8 @@ def advance_lines(threads, parts, outcomes, ar, x, v, a, span, h_next, rates, sk
     Returns
     -------
     status, cluster, tau
-        As :func:`fmus.mooring.core.integrator.advance`: the lowest-numbered failing cluster.
+        Status of the lowest-numbered failing cluster (STATUS_OK if none), the cluster (-1 if
+        none) and the time since the start of the step where it failed [s].
     over : bool
         Whether any line is beyond a limit at the end of the step (False if the step failed).
     The same bits for any ``parts`` (the counters are integers summed over the clusters).
