@@ -96,7 +96,7 @@ def coarse_ddms(tmp_path_factory, coarse_ddms_dataset):
 
 
 def test_database_at_other_headings_equals_capytaine_there(coarse_ddms):
-    """Symmetry images (60, 137, 200, 290 deg) agree with Capytaine's direct solve to round-off, the
+    """Symmetry images (60, 200, 290 deg) agree with Capytaine's direct solve to round-off, the
     interpolated headings (22.5 deg between 20 and 25; 137 deg, image of 43 between 40 and 45) to
     the interpolation error. Errors relative to each DOF's largest value over these headings."""
     from fmus.hull.core.io import database_from_capytaine, load_database
@@ -112,9 +112,33 @@ def test_database_at_other_headings_equals_capytaine_there(coarse_ddms):
         print(f"heading {np.degrees(b):5.1f} deg ({db.source.split('; ')[-1]}): excitation error / max per DOF "
               f"{' '.join(f'{e:.1e}' for e in err_x)}, drift (surge, sway, yaw) {' '.join(f'{e:.1e}' for e in err_d)}")
         interpolated = "interpolated" in db.source
-        assert np.all(err_x < (TOL_INTERPOLATED if interpolated else 1e-6))
-        assert np.all(err_d < (TOL_INTERPOLATED if interpolated else 1e-6))
+        assert np.all(err_x < (TOL_INTERPOLATED if interpolated else TOL_IMAGE_EXCITATION))
+        assert np.all(err_d < (TOL_INTERPOLATED if interpolated else TOL_IMAGE_DRIFT))
+
+
+def test_prony_fit_is_repeatable_inside_the_solve_and_random_again_after():
+    """Capytaine's finite-depth fit draws a random stretch of its interval; the solve makes every
+    draw the mean (so a frequency's Green function depends on that frequency alone) and puts the
+    module's generator back afterwards."""
+    prony = pytest.importorskip("capytaine.tools.prony_decomposition")
+    from fmus.hull.hydrodb.solve import repeatable_prony_fit
+
+    saved = prony.RNG
+    with repeatable_prony_fit():
+        assert [prony.RNG.uniform() for _ in range(3)] == [0.5, 0.5, 0.5]
+        f = lambda x: np.exp(-x) + 0.5 * np.exp(-3.0 * x)  # noqa: E731
+        first = prony.find_best_exponential_decomposition(f, 0.0, 5.0, range(2, 5), tol=1e-8)
+        second = prony.find_best_exponential_decomposition(f, 0.0, 5.0, range(2, 5), tol=1e-8)
+        for a, b in zip(first, second, strict=True):
+            np.testing.assert_array_equal(a, b)
+    assert prony.RNG is saved
+    assert len({prony.RNG.uniform() for _ in range(3)}) == 3
 
 
 #: Linear interpolation over 5 deg, coarse mesh, up to 1.2 rad/s: measured below 1.1 % (yaw).
 TOL_INTERPOLATED = 0.035
+#: Symmetry images, both solves with the repeatable Prony fit: measured 8.0e-16 (excitation) and
+#: 9.5e-14 (drift, yaw) of each DOF's largest value; round-off, which differs between BLAS builds.
+#: Without the repeatable fit Capytaine's random one left 1.2e-6 in heave (CI, 2026-12-22).
+TOL_IMAGE_EXCITATION = 1e-14
+TOL_IMAGE_DRIFT = 3e-13

@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import logging
 import time
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -335,6 +336,45 @@ def _release_capytaine_matrix_cache() -> None:
         cached()
 
 
+class _MidStretch:
+    """Stands in for Capytaine's random generator in its Prony fit: the mean draw, every call."""
+
+    @staticmethod
+    def uniform(low=0.0, high=1.0, size=None):
+        mid = 0.5 * (low + high)
+        return mid if size is None else np.full(size, mid)
+
+
+@contextmanager
+def repeatable_prony_fit():
+    """Make Capytaine's finite-depth Green function a function of the frequency alone.
+
+    Capytaine 3.0.0 fits the finite-depth part of its Green function, once per frequency, as a sum
+    of exponentials on an interval it stretches at random (``capytaine.tools.prony_decomposition``:
+    ``RNG = np.random.default_rng()``, unseeded, ``noise_on_domain_points_std=0.01``) so that a
+    singular point is not hit on every try. Two solves of the same problems then differ: measured on
+    the coarse DDMS case, up to 3.2e-6 of the largest heave diffraction force (1.2e-6 of the heave
+    excitation), although each is exact to round-off in itself. Inside this context every draw is
+    the mean (the interval stretched by 0.5 %): each frequency's fit depends on that frequency only,
+    not on the run or on the other frequencies solved, and the tries still differ from one another
+    (each number of exponentials samples its own grid). The module's generator is put back after.
+    """
+    try:
+        from capytaine.tools import prony_decomposition
+    except ImportError:  # other Capytaine versions
+        yield
+        return
+    saved = getattr(prony_decomposition, "RNG", None)
+    if saved is None:
+        yield
+        return
+    prony_decomposition.RNG = _MidStretch()
+    try:
+        yield
+    finally:
+        prony_decomposition.RNG = saved
+
+
 def _raise_on_failed_problems(ds, omega) -> None:
     """Capytaine turns a failed problem into NaN results: make that an error naming the frequency."""
     for name in ("added_mass", "radiation_damping", "excitation_force"):
@@ -410,7 +450,8 @@ def solve_mesh_database(name: str, hull, lid, settings: BemSettings, drift_model
         part = omega[start:start + settings.chunk_size]
         test_matrix = xr.Dataset(coords={"omega": part, "wave_direction": list(settings.wave_directions),
                                          "radiating_dof": dofs, "theta": theta, **common})
-        chunk = solver.fill_dataset(test_matrix, body, n_threads=settings.n_threads, progress_bar=progress_bar)
+        with repeatable_prony_fit():
+            chunk = solver.fill_dataset(test_matrix, body, n_threads=settings.n_threads, progress_bar=progress_bar)
         _release_capytaine_matrix_cache()
         _raise_on_failed_problems(chunk, part)
         chunks.append(chunk)
@@ -420,8 +461,9 @@ def solve_mesh_database(name: str, hull, lid, settings: BemSettings, drift_model
                                                       compat="override", join="outer")
     t1 = time.perf_counter()
     inf_matrix = xr.Dataset(coords={"omega": [np.inf], "radiating_dof": dofs, **common})
-    ds_inf = solver.fill_dataset(inf_matrix, body, n_threads=settings.n_threads, progress_bar=False,
-                                 hydrostatics=False)
+    with repeatable_prony_fit():
+        ds_inf = solver.fill_dataset(inf_matrix, body, n_threads=settings.n_threads, progress_bar=False,
+                                     hydrostatics=False)
     a_inf = ds_inf["added_mass"].squeeze("omega", drop=True).sel(influenced_dof=dofs, radiating_dof=dofs)
     ds["added_mass_inf"] = a_inf.drop_vars([c for c in a_inf.coords if c not in ("influenced_dof", "radiating_dof")])
     ds["added_mass_inf"].attrs = {"units": "kg, kg m, kg m2", "description": "added mass at infinite frequency"}
