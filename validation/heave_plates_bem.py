@@ -81,15 +81,16 @@ def solve(hull, lid, omega=OMEGA):
 
     body = cpt.FloatingBody(mesh=hull, lid_mesh=lid, dofs=cpt.rigid_body_dofs(rotation_center=(0.0, 0.0, 0.0)),
                             center_of_mass=(0.0, 0.0, 0.0))
-    from fmus.hull.hydrodb.solve import _release_capytaine_matrix_cache
+    from fmus.hull.hydrodb.solve import _release_capytaine_matrix_cache, repeatable_prony_fit
 
     solver = cpt.BEMSolver()
     common = {"water_depth": [DEPTH], "rho": [RHO], "g": [G]}
     parts = []
     for w in omega:   # one frequency at a time, releasing Capytaine's matrix cache (its memory leak)
-        parts.append(solver.fill_dataset(xr.Dataset(coords={"omega": [w], "wave_direction": [0.0],
-                                                            "radiating_dof": ["Heave"], **common}),
-                                         body, hydrostatics=False, progress_bar=False))
+        with repeatable_prony_fit():
+            parts.append(solver.fill_dataset(xr.Dataset(coords={"omega": [w], "wave_direction": [0.0],
+                                                                "radiating_dof": ["Heave"], **common}),
+                                             body, hydrostatics=False, progress_bar=False))
         _release_capytaine_matrix_cache()
     ds = xr.concat(parts, dim="omega", data_vars="minimal", coords="minimal", compat="override", join="outer")
     a33 = ds["added_mass"].sel(radiating_dof="Heave", influenced_dof="Heave").values.squeeze()

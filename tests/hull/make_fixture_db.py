@@ -40,11 +40,14 @@ def main() -> None:
     omega = np.concatenate([np.linspace(0.02, 0.6, 30), np.linspace(0.62, 2.0, 24)])
     coords = {"wave_direction": [0.0], "radiating_dof": list(body.dofs), "water_depth": [DEPTH],
               "rho": [1025.0]}
+    from fmus.hull.hydrodb.solve import repeatable_prony_fit
+
     solver = cpt.BEMSolver()
-    ds = solver.fill_dataset(xr.Dataset(coords={**coords, "omega": omega,
-                                                "theta": np.radians(np.arange(-5.0, 366.0, 5.0))}),
-                             body, progress_bar=False)
-    ds_inf = solver.fill_dataset(xr.Dataset(coords={**coords, "omega": [np.inf]}), body, progress_bar=False)
+    with repeatable_prony_fit():   # the finite-depth Green function a function of the frequency alone
+        ds = solver.fill_dataset(xr.Dataset(coords={**coords, "omega": omega,
+                                                    "theta": np.radians(np.arange(-5.0, 366.0, 5.0))}),
+                                 body, progress_bar=False)
+        ds_inf = solver.fill_dataset(xr.Dataset(coords={**coords, "omega": [np.inf]}), body, progress_bar=False)
     ds["added_mass_inf"] = ds_inf["added_mass"].isel(omega=0, drop=True)
     hydrostatics = body.compute_hydrostatics(rho=1025.0)
     ds["inertia_matrix"] = body.compute_rigid_body_inertia(rho=1025.0)
