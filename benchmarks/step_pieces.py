@@ -42,30 +42,14 @@ import numpy as np
 from numba import njit
 root, steps = sys.argv[1], int(sys.argv[2])
 sys.path[:0] = [root, root + "/benchmarks"]
-from kernel_ab import DT, model_of
-from mooring_vs_moordyn import Motion
+from substep_breakdown import captured_step
 from fmus.mooring.core import macro_step as MS
-from fmus.mooring.core import model as mooring_model
 from fmus.mooring.core.integrator import _cluster_nodes, _error, advance_clusters, end_kinematics, end_reactions
 from fmus.mooring.core.kernels import assemble_chain
 from fmus.mooring.core.kinematics_grid import node_kinematics
 from fmus.mooring.core.limits import line_extremes
 
-real, seen = mooring_model.advance_lines, {}
-def keep(*args):
-    seen["args"] = [a.copy() if isinstance(a, np.ndarray) else a for a in args]
-    return real(*args)
-mooring_model.advance_lines = keep
-model, base, state, _ = model_of("fmus")
-t = np.arange(steps + 1) * DT
-disp, vel = Motion()(t)
-eta, _ = Motion()(t + 60.0)
-for k in range(steps):
-    p0, v0 = base + disp[k], np.broadcast_to(vel[k], base.shape)
-    p1, v1 = base + disp[k + 1], np.broadcast_to(vel[k + 1], base.shape)
-    state = model.step(t[k], DT, p0, v0, p1, v1, None, state, eta_preview=float(eta[k + 1, 2] / 0.3))
-mooring_model.advance_lines = real
-args = seen["args"]
+args = captured_step(steps, everything=True)
 ar, (status, where, per_cluster) = args[3], args[2]
 (x, v, a, span, h_next, rates, skips, h_max, h_min, p0, v0, p1, v1, cur_d, cur_s, wg, f0, f1, s0, s1, kin_t0, ramp,
  fu, fa, zeta, am, af, beta, gamma, lumped, xtol, max_iter, skip, atol, rtol, ttol, counters, work, state_work,

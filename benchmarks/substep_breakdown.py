@@ -139,14 +139,15 @@ def run(nrep, D, T, buf, A, x0, v0_, a0):
                  af, beta, gamma, lumped, xtol, max_iter, work_arrays, it)
             tot += now(buf) - t0
     return tot
-def captured_step(steps: int) -> tuple:
+def captured_step(steps: int, everything: bool = False) -> tuple:
     """The arguments of the step's advance (``macro_step.advance_lines`` after its threads, parts
-    and outcomes) at the start of the last of ``steps`` steps."""
+    and outcomes, up to its ``state_work``; ``everything``: all of them) at the start of the last
+    of ``steps`` steps (copies of its arrays)."""
     real = mooring_model.advance_lines
     seen = {}
 
     def keep(*args):
-        seen["args"] = [a.copy() if isinstance(a, np.ndarray) else a for a in args[3:]]
+        seen["args"] = [a.copy() if isinstance(a, np.ndarray) else a for a in args]
         return real(*args)
 
     mooring_model.advance_lines = keep
@@ -161,7 +162,7 @@ def captured_step(steps: int) -> tuple:
             state = model.step(t[k], DT, p0, v0, p1, v1, None, state, eta_preview=float(eta[k + 1, 2] / 0.3))
     finally:
         mooring_model.advance_lines = real
-    return tuple(seen["args"][:40])  # up to state_work
+    return tuple(seen["args"] if everything else seen["args"][3:43])  # (from ar) up to state_work
 
 
 def main() -> None:
