@@ -26,25 +26,15 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "benchmarks"))
 
-from mooring_vs_moordyn import DDMS, Motion  # noqa: E402
+from kernel_ab import DT, model_of  # noqa: E402
+from mooring_vs_moordyn import Motion  # noqa: E402
 
-from fmus.mooring.core.io import read_moordyn  # noqa: E402
-from fmus.mooring.core.model import MooringModel  # noqa: E402
-from fmus.mooring.core.wave_kinematics import WaveKinematicsParameters  # noqa: E402
-from fmus.mooring.fmu import DEFAULT_BAND  # noqa: E402
-
-DT = 0.2
 WARM = 50
 
 
-def run(system, skip: float, steps: int) -> dict:
+def run(skip: float, steps: int) -> dict:
     """Tension history, step times and the share of skipped checks with ``newton_check_skip = skip``."""
-    model = MooringModel(system, dt_max=DT, newton_check_skip=skip)
-    model.use_wave_kinematics(WaveKinematicsParameters(heading=0.0, preview_time=60.0, band=DEFAULT_BAND,
-                                                       inputs_at_step_end=True,
-                                                       ramp_time=system.environment.wave_ramp_time))
-    base = model.file_positions()
-    state = model.init(base)
+    model, base, state, _ = model_of("fmus", newton_check_skip=skip)
     t = np.arange(steps + 1) * DT
     disp, vel = Motion()(t)
     eta, _ = Motion()(t + 60.0)
@@ -73,12 +63,11 @@ def main() -> None:
     skips = [float(s) for s in args.skips.split(",")]
     if 0.0 not in skips:
         skips.insert(0, 0.0)
-    system = read_moordyn(DDMS)
     steps = int(round(args.duration / DT))
     results: dict[float, list[dict]] = {s: [] for s in skips}
     for _ in range(args.repeat):
         for s in skips:
-            results[s].append(run(system, s, steps))
+            results[s].append(run(s, steps))
     ref = results[0.0][0]["tension"]
     late = slice(int(round(100.0 / DT)), None)
     print("| newton_check_skip | step [us] (per repeat) | vs 0 | checks skipped | max tension diff / max tension "

@@ -55,8 +55,12 @@ def extract_base(rev: str, dest: Path) -> None:
         path.write_text(re.sub(r"\bfmus\.", "fmus_base.", text).replace("from fmus import", "from fmus_base import"))
 
 
-def model_of(pkg: str):
-    """A DDMS mooring model of package ``pkg`` with the mooring FMU's kinematics defaults, and its rest state."""
+def model_of(pkg: str, **options):
+    """A DDMS mooring model of package ``pkg`` with the mooring FMU's kinematics defaults, and its rest state.
+
+    ``options`` go to ``MooringModel`` (e.g. ``threads``, ``newton_check_skip``).
+    Returns (model, rest positions of the coupled points, initial state, kinematics parameters).
+    """
     io = importlib.import_module(f"{pkg}.mooring.core.io")
     mm = importlib.import_module(f"{pkg}.mooring.core.model")
     wk = importlib.import_module(f"{pkg}.mooring.core.wave_kinematics")
@@ -64,7 +68,7 @@ def model_of(pkg: str):
     from mooring_vs_moordyn import DDMS
 
     system = io.read_moordyn(DDMS)
-    model = mm.MooringModel(system, dt_max=DT)
+    model = mm.MooringModel(system, dt_max=DT, **options)
     params = wk.WaveKinematicsParameters(heading=0.0, preview_time=60.0, band=fm.DEFAULT_BAND, inputs_at_step_end=True,
                                          ramp_time=system.environment.wave_ramp_time)
     model.use_wave_kinematics(params)

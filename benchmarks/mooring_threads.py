@@ -40,25 +40,18 @@ from pathlib import Path
 import numpy as np
 root = Path(sys.argv[1]); duration = float(sys.argv[2]); mode = sys.argv[3]; threads = int(sys.argv[4])
 sys.path.insert(0, str(root)); sys.path.insert(0, str(root / "benchmarks"))
+from kernel_ab import model_of
 from mooring_vs_moordyn import DDMS, DT, Motion
 from fmus.mooring.core.io import read_moordyn
 from fmus.mooring.core.model import MooringModel
-from fmus.mooring.core.wave_kinematics import WaveKinematicsParameters
-from fmus.mooring.fmu import DEFAULT_BAND
 WARM = 50
-system = read_moordyn(DDMS)
 steps = int(round(duration / DT))
 t = np.arange(steps + 1) * DT
 disp, vel = Motion()(t)
 eta, _ = Motion()(t + 60.0)
 out = {}
 if mode == "core":
-    model = MooringModel(system, dt_max=DT, threads=threads)
-    model.use_wave_kinematics(WaveKinematicsParameters(heading=0.0, preview_time=60.0, band=DEFAULT_BAND,
-                                                       inputs_at_step_end=True,
-                                                       ramp_time=system.environment.wave_ramp_time))
-    base = model.file_positions()
-    state = model.init(base)
+    model, base, state, _ = model_of("fmus", threads=threads)
     times = np.zeros(steps)
     for k in range(steps):
         p0, v0 = base + disp[k], np.broadcast_to(vel[k], base.shape)
@@ -78,7 +71,7 @@ path = str(root / "build" / "fmus" / "mooring.fmu")
 md = read_model_description(path)
 vr = {v.name: v.valueReference for v in md.modelVariables}
 unzipped = extract(path)
-x0 = MooringModel(system).file_positions()
+x0 = MooringModel(read_moordyn(DDMS)).file_positions()
 vr_in = np.array([vr[f"fairlead_{k}_{c}"] for k in range(1, 13) for c in "xyz"]
                  + [vr[f"fairlead_{k}_v{c}"] for k in range(1, 13) for c in "xyz"], dtype=np.uint32)
 vr_out = np.array([vr[f"tension_{k}"] for k in range(1, 13)], dtype=np.uint32)
