@@ -174,6 +174,29 @@ def test_a_worker_exception_is_raised_after_every_task_finished():
     pool.close()
 
 
+def test_back_to_back_runs_return_after_every_task_of_their_own():
+    """The caller returns from run() only after each worker finished the task of that run: the
+    finished flag a worker sets without the GIL is reset by every submit, and a worker slower than
+    the caller's watch (a 20-ms task: the caller then sleeps on the lock) is waited for as well."""
+    pool = LineThreads(3)
+    seen = np.zeros(3, dtype=np.int64)
+
+    def put(slot, value, pause=0.0):
+        if pause:
+            time.sleep(pause)
+        seen[slot] = value
+
+    for k in range(1, 2001):
+        pool.run([lambda k=k: put(0, k), lambda k=k: put(1, k), lambda k=k: put(2, k)])
+        assert list(seen) == [k, k, k], f"run {k}: {list(seen)}"
+    for k in range(1, 4):
+        slow = k % 2 == 1
+        pool.run([lambda k=k: put(0, -k), lambda k=k, slow=slow: put(1, -k, 0.02 if slow else 0.0),
+                  lambda k=k, slow=slow: put(2, -k, 0.0 if slow else 0.02)])
+        assert list(seen) == [-k, -k, -k]
+    pool.close()
+
+
 def test_ctrl_c_while_waiting_for_a_worker_waits_for_it_then_raises():
     """A real SIGINT while the calling thread waits for a worker: the worker's task (which writes
     into the model's arrays) finishes before the KeyboardInterrupt reaches the caller."""

@@ -16,6 +16,10 @@ model is closed or collected. Between steps a worker first watches for its next 
 GIL for about a millisecond (``SPIN`` sched_yield calls), then sleeps on a lock: on this project's
 2-vCPU virtual machine a core that went idle took so long to wake that two threads made the
 coupled run no faster (docs/performance.md, item 11), as OpenMP runtimes spin before they sleep.
+The hand-back is watched the same way: a worker that finished its task sets its ``finished``
+flag from compiled code, after it let go of the GIL, and the caller watches for that flag without
+the GIL before it takes the worker's lock, so neither thread sleeps on a lock or on the GIL while
+the other ends a step (docs/performance.md, item 22); the lock stays what orders the two.
 """
 
 from __future__ import annotations
@@ -66,6 +70,16 @@ def _spin(flag, limit):
         n += 1
 
 
+@njit(nogil=True, cache=True)
+def _finished_then_spin(done, flag, limit):
+    """Set done[0] (the task has finished and this thread holds no GIL: the caller, watching for
+    it without the GIL, takes the GIL back without waiting for it), then :func:`_spin` on ``flag``."""
+    done[0] = 1
+    n = 0
+    while _watch(flag) == 0 and n < limit:
+        n += 1
+
+
 #: Most threads a model may use (more than the machine's cores only adds hand-over cost).
 MAX_THREADS = 64
 
@@ -82,12 +96,13 @@ class _Worker:
         self._error: BaseException | None = None
         self._stopping = False
         self._flag = np.zeros(1, dtype=np.int64)  # 1: a task is waiting (read without the GIL)
+        self._finished = np.zeros(1, dtype=np.int64)  # 1: the task has finished (set without the GIL)
         self.thread = threading.Thread(target=self._loop, name=name, daemon=True)
         self.thread.start()
 
     def _loop(self) -> None:
+        _spin(self._flag, SPIN)
         while True:
-            _spin(self._flag, SPIN)
             self._go.acquire()
             self._flag[0] = 0
             if self._stopping:
@@ -99,10 +114,12 @@ class _Worker:
             finally:
                 self._task = None
                 self._done.release()
+            _finished_then_spin(self._finished, self._flag, SPIN)
 
     def submit(self, task: Callable[[], None]) -> None:
         self._task = task
         self._error = None
+        self._finished[0] = 0
         self._flag[0] = 1
         self._go.release()
 
@@ -114,6 +131,7 @@ class _Worker:
         on before it has finished.
         """
         interrupted = None
+        _spin(self._finished, SPIN)  # without the GIL, which the worker needs to end its task
         while True:
             try:
                 self._done.acquire()
