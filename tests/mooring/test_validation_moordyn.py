@@ -9,6 +9,8 @@ compared in kN (a nearly slack trough: "3 % or 1 kN").
 
 from __future__ import annotations
 
+import subprocess
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -59,3 +61,22 @@ def test_the_shared_seafloor_case_is_refused_naming_section_and_line():
         read_moordyn(INPUTS / "seafloor.txt")
     message = str(info.value)
     assert "seafloor_profile_3d.txt' not found" in message and "[SeafloorFile]" in message and ":23" in message
+
+
+def test_the_rest_of_a_step_just_above_h_min_is_not_retried_for_ever():
+    """WD0050_Chain under the severe motion: on this project's 2026-12-25 machine the error control
+    refused a sub-step at t = 79.8 s that left a rest 1.04 h_min long, and the last sub-step, stretched
+    to the end of the step, was that refused length again after every refusal: the step never ended
+    (a82cfd3 and earlier). The rest is now taken in two halves. Whether a given CPU's bits reach that
+    corner varies; the run is made in a child with a time limit, so that a relapse fails, not hangs."""
+    code = (
+        "import sys; sys.path.insert(0, sys.argv[1])\n"
+        "from moordyn_runs import INPUTS, Motion, run_ours\n"
+        "out = run_ours(INPUTS / 'WD0050_Chain.txt', Motion(surge=10.0, heave=2.0), 80.4)\n"
+        "print(out['counters'][2], out['tension'][-1].min())\n"
+    )
+    done = subprocess.run([sys.executable, "-c", code, str(Path(__file__).parent)], capture_output=True, text=True,
+                          timeout=300)
+    assert done.returncode == 0, done.stderr[-2000:]
+    rejected, last_min = done.stdout.split()
+    assert int(rejected) > 100 and np.isfinite(float(last_min))  # the error control was at work

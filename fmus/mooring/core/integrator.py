@@ -18,8 +18,12 @@ beta = (1 - am + af)^2 / 4).
 Sub-steps: the local error of the position is estimated per free node as
 |beta - 1/6| h^2 |a1 - a0| (Zienkiewicz and Xie) and scaled by atol + rtol |x1 - x0|; a sub-step
 whose largest scaled error exceeds 1 is redone smaller, and the next sub-step grows or shrinks
-with the error^(-1/3), up to ``h_max``. A sub-step whose Newton iterations fail is halved. Each
-cluster keeps its own sub-step (``h_next``) from one macro step to the next.
+with the error^(-1/3), up to ``h_max``. A sub-step whose Newton iterations fail is halved. The last
+sub-step of a macro step takes the rest of it when that is at most about 5 % longer than the
+sub-step chosen; if that very sub-step was just refused, the rest is taken in two halves (which
+may be shorter than ``h_min``, by at most half): otherwise a rest just above ``h_min`` would be
+stretched back to the refused length after every refusal, for ever. Each cluster keeps its own
+sub-step (``h_next``) from one macro step to the next.
 """
 
 from __future__ import annotations
@@ -206,10 +210,13 @@ def _advance_cluster(ar, q, x, v, a, span, h_next, rates, skips, h_max, h_min, p
     lo, hi = _cluster_nodes(ar, q)
     t = 0.0
     h = min(h_next[q], h_max, span)
+    h_bad = -1.0  # the sub-step last rejected or failed from this t (none: -1)
     while t < span * (1.0 - 1e-12):
         remaining = span - t
         if h >= remaining * (1.0 - 1e-9) or remaining - h < 0.05 * h:
-            h = remaining
+            # the rest of the step in one sub-step, unless that very sub-step was just refused: then
+            # in two (a rest just above h_min, stretched back to it after each refusal, was tried for ever)
+            h = remaining if remaining != h_bad else 0.5 * remaining
         tau = t + h
         _copy_rows(lo, hi, x, v, a, xn, vn, an)
         if ncp > 0:
@@ -239,6 +246,7 @@ def _advance_cluster(ar, q, x, v, a, span, h_next, rates, skips, h_max, h_min, p
             if h <= h_min * (1.0 + 1e-9):
                 h_next[q] = h
                 return status, tau
+            h_bad = h
             h = max(0.5 * h, h_min)
             continue
         err = _error(ar, q, lo, hi, x, a, xn, an, h, beta, atol, rtol, ttol)
@@ -246,9 +254,11 @@ def _advance_cluster(ar, q, x, v, a, span, h_next, rates, skips, h_max, h_min, p
             counters[q, 2] += 1
             rates[q] = 0.0
             _copy_rows(lo, hi, xn, vn, an, x, v, a)  # back to the start of the sub-step
+            h_bad = h
             h = max(h * max(0.2, 0.9 * err ** (-1.0 / 3.0)), h_min)
             continue
         counters[q, 1] += 1
+        h_bad = -1.0
         t = tau
         grow = 2.0 if err <= 0.0 else min(2.0, 0.9 * err ** (-1.0 / 3.0))
         h = min(max(h * grow, h_min), h_max)
