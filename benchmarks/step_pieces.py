@@ -70,11 +70,13 @@ def per_call(f, n=200):
         loops.append((time.perf_counter() - start) / n * 1e6)
     return float(np.median(loops))
 over = np.zeros(1, dtype=np.bool_)
+starts = (MS.NO_STARTS,) if hasattr(MS, "NO_STARTS") else ()  # advance_part's last argument since item 23
 def part():
     reset()
     MS.advance_part(0, nq, ar, x, v, a, span, h_next, rates, skips, h_max, h_min, p0, v0, p1, v1, cur_d, cur_s, wg,
                     f0, f1, s0, s1, kin_t0, ramp, fu, fa, zeta, am, af, beta, gamma, lumped, xtol, max_iter, skip,
-                    atol, rtol, ttol, work, state_work, status, where, per_cluster, extremes, ends, over, 0)
+                    atol, rtol, ttol, work, state_work, status, where, per_cluster, extremes, ends, over, 0,
+                    *starts)
 def advance():
     reset()
     advance_clusters(0, nq, ar, x, v, a, span, h_next, rates, skips, h_max, h_min, p0, v0, p1, v1, cur_d, cur_s, wg,

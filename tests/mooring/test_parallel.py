@@ -197,6 +197,46 @@ def test_back_to_back_runs_return_after_every_task_of_their_own():
     pool.close()
 
 
+def test_workers_started_by_the_first_task_run_whether_or_not_it_raises_their_flags():
+    """``started_by_first``: the first task raises the workers' start flags from compiled code
+    (as macro_step.advance_part does); a first task that never does (it failed before, say) still
+    sees every worker's task run, once their watch has timed out."""
+    from numba import njit
+
+    from fmus.mooring.core.line_threads import raise_flag
+
+    @njit(nogil=True)
+    def start_all(flags):
+        for k in range(flags.shape[0]):
+            raise_flag(flags[k])
+
+    pool = LineThreads(3)
+    seen = np.zeros(3, dtype=np.int64)
+    flags = pool.start_flags(2)
+    assert flags.shape == (2, 8) and flags.dtype == np.int64
+    with pytest.raises(ParameterError, match="count"):
+        pool.start_flags(3)
+
+    def first(k, signal):
+        if signal:
+            start_all(flags)
+        seen[0] = k
+
+    def other(slot, k):
+        seen[slot] = k
+
+    for k in range(1, 501):
+        signal = k % 50 != 0  # every 50th run: the first task raises no flag
+        pool.run([lambda k=k, s=signal: first(k, s), lambda k=k: other(1, k), lambda k=k: other(2, k)],
+                 started_by_first=True)
+        assert list(seen) == [k, k, k], f"run {k}: {list(seen)}"
+    with pytest.raises(RuntimeError, match="before"):  # the first task fails before raising the flags
+        pool.run([lambda: (_ for _ in ()).throw(RuntimeError("failed before")), lambda: other(1, -1),
+                  lambda: other(2, -1)], started_by_first=True)
+    assert list(seen[1:]) == [-1, -1]
+    pool.close()
+
+
 def test_ctrl_c_while_waiting_for_a_worker_waits_for_it_then_raises():
     """A real SIGINT while the calling thread waits for a worker: the worker's task (which writes
     into the model's arrays) finishes before the KeyboardInterrupt reaches the caller."""

@@ -19,7 +19,11 @@ coupled run no faster (docs/performance.md, item 11), as OpenMP runtimes spin be
 The hand-back is watched the same way: a worker that finished its task sets its ``finished``
 flag from compiled code, after it let go of the GIL, and the caller watches for that flag without
 the GIL before it takes the worker's lock, so neither thread sleeps on a lock or on the GIL while
-the other ends a step (docs/performance.md, item 22); the lock stays what orders the two.
+the other ends a step (docs/performance.md, item 22); the lock stays what orders the two. And
+the start: a worker handed its task with ``started_by_first`` waits until the caller's own task,
+in compiled code, has let go of the GIL and raised the worker's start flag
+(:meth:`LineThreads.start_flags`), and then takes the GIL at once; raised before, it would wake
+to sleep on the GIL the caller holds while numba unboxes its arguments (item 23).
 """
 
 from __future__ import annotations
@@ -62,6 +66,19 @@ def _watch(typingctx, flag):
     return sig, codegen
 
 
+@intrinsic
+def raise_flag(typingctx, flag):
+    """flag[0] = 1 with a release store (every earlier store visible first; never moved later)."""
+    sig = types.void(flag)
+
+    def codegen(context, builder, signature, args):
+        ary = context.make_array(signature.args[0])(context, builder, args[0])
+        builder.store_atomic(ir.Constant(ir.IntType(64), 1), ary.data, "release", 8)
+        return context.get_dummy_value()
+
+    return sig, codegen
+
+
 @njit(nogil=True, cache=True)
 def _spin(flag, limit):
     """Wait, without the GIL, until flag[0] is set or ``limit`` sched_yield calls have passed."""
@@ -74,7 +91,7 @@ def _spin(flag, limit):
 def _finished_then_spin(done, flag, limit):
     """Set done[0] (the task has finished and this thread holds no GIL: the caller, watching for
     it without the GIL, takes the GIL back without waiting for it), then :func:`_spin` on ``flag``."""
-    done[0] = 1
+    raise_flag(done)
     n = 0
     while _watch(flag) == 0 and n < limit:
         n += 1
@@ -87,7 +104,7 @@ MAX_THREADS = 64
 class _Worker:
     """One thread that runs a task when told and reports when it is done."""
 
-    def __init__(self, name: str) -> None:
+    def __init__(self, name: str, flag: np.ndarray) -> None:
         self._go = threading.Lock()  # held while there is nothing to do (a lock as a binary semaphore)
         self._go.acquire()
         self._done = threading.Lock()  # held while a task runs
@@ -95,7 +112,8 @@ class _Worker:
         self._task: Callable[[], None] | None = None
         self._error: BaseException | None = None
         self._stopping = False
-        self._flag = np.zeros(1, dtype=np.int64)  # 1: a task is waiting (read without the GIL)
+        self._flag = flag  # flag[0] = 1: a task is waiting (read without the GIL)
+        self._flag[0] = 0
         self._finished = np.zeros(1, dtype=np.int64)  # 1: the task has finished (set without the GIL)
         self.thread = threading.Thread(target=self._loop, name=name, daemon=True)
         self.thread.start()
@@ -116,11 +134,15 @@ class _Worker:
                 self._done.release()
             _finished_then_spin(self._finished, self._flag, SPIN)
 
-    def submit(self, task: Callable[[], None]) -> None:
+    def submit(self, task: Callable[[], None], signal: bool = True) -> None:
+        """Hand over ``task``; ``signal`` False: the caller raises the start flag later (from
+        compiled code, :meth:`LineThreads.start_flags`); the task runs either way, at the latest
+        once the worker's watch has timed out."""
         self._task = task
         self._error = None
         self._finished[0] = 0
-        self._flag[0] = 1
+        if signal:
+            self._flag[0] = 1
         self._go.release()
 
     def wait(self) -> tuple[BaseException | None, BaseException | None]:
@@ -169,6 +191,7 @@ class LineThreads:
                 "threads", n_threads, f"an integer from 1 to {MAX_THREADS}")
         self.n_threads = n_threads
         self._workers: list[_Worker] = []
+        self._starts = np.zeros((MAX_THREADS - 1, 8), dtype=np.int64)  # row k: worker k's start flag
         self._pid = -1
         self._finalizer = weakref.finalize(self, _stop_all, self._workers)
 
@@ -177,20 +200,32 @@ class LineThreads:
             self._workers.clear()
             self._pid = os.getpid()
         while len(self._workers) < count:
-            self._workers.append(_Worker(f"mooring-lines-{len(self._workers) + 1}"))
+            k = len(self._workers)
+            self._workers.append(_Worker(f"mooring-lines-{k + 1}", self._starts[k]))
 
-    def run(self, tasks: Sequence[Callable[[], None]]) -> None:
+    def start_flags(self, count: int) -> np.ndarray:
+        """The start flags of the first ``count`` workers, shape (count, 8) int64: a first task
+        run with ``started_by_first`` raises ``flags[k, 0]`` (a release store, e.g.
+        :func:`raise_flag` on each row) once it no longer holds the GIL, so that the workers
+        take the GIL at once instead of sleeping on it while the calling thread holds it."""
+        require(0 <= count < self.n_threads, "count", count, f"0 to {self.n_threads - 1} (the worker threads)")
+        return self._starts[:count]
+
+    def run(self, tasks: Sequence[Callable[[], None]], started_by_first: bool = False) -> None:
         """Run ``tasks`` (at most ``n_threads``) at once and return when all have finished.
 
         The first exception of a task (in task order) is raised after all have finished; so is
         an exception a signal handler raised meanwhile (e.g. KeyboardInterrupt).
+        ``started_by_first``: the first task (on this thread) raises the other tasks' start flags
+        (:meth:`start_flags`) when it has let go of the GIL; until then, or if it never does, the
+        workers watch for their flags and then run their tasks anyway (about a millisecond later).
         """
         require(1 <= len(tasks) <= self.n_threads, "tasks", len(tasks), f"1 to {self.n_threads} (the threads)")
         others = tasks[1:]
         if others:
             self._ensure_workers(len(others))
             for worker, task in zip(self._workers, others, strict=False):
-                worker.submit(task)
+                worker.submit(task, signal=not started_by_first)
         errors: list[BaseException] = []
         try:
             tasks[0]()

@@ -19,19 +19,29 @@ from numba import njit
 
 from fmus.mooring.core.integrator import STATUS_OK, advance_clusters, end_kinematics, end_reactions
 from fmus.mooring.core.limits import line_extremes
+from fmus.mooring.core.line_threads import raise_flag
+
+#: The start flags of no worker (see :func:`advance_part`).
+NO_STARTS = np.zeros((0, 8), dtype=np.int64)
 
 
 @njit(cache=True, nogil=True)
 def advance_part(q_lo, q_hi, ar, x, v, a, span, h_next, rates, skips, h_max, h_min, p0, v0, p1, v1, cur_d, cur_s, wg,
                  f0, f1, s0, s1, kin_t0, ramp_time, fu, fa, zeta, am, af, beta, gamma, lumped, xtol, max_iter, skip,
-                 atol, rtol, ttol, work_arrays, state_work, status, where, per_cluster, extremes, ends, over, part):
+                 atol, rtol, ttol, work_arrays, state_work, status, where, per_cluster, extremes, ends, over, part,
+                 starts):
     """Advance and measure clusters q_lo .. q_hi - 1 over a step, on any thread (the GIL is released).
 
-    Advances them (``integrator.advance_clusters``: their outcomes into ``status``, ``where``,
+    First sets ``starts[k, 0]`` = 1 for every row k (shape (n, 8) int64: the start flags of the
+    worker threads whose ranges wait for this one to let go of the GIL,
+    :meth:`fmus.mooring.core.line_threads.LineThreads.start_flags`; no rows: none). Advances the
+    clusters (``integrator.advance_clusters``: their outcomes into ``status``, ``where``,
     ``per_cluster``), then measures them as if the step succeeded: their nodes' kinematics at the
     end of the step, their lines' extremes (``over[part]``: any beyond a limit) and their chains'
     end reactions. The caller discards the measures if any cluster failed.
     """
+    for k in range(starts.shape[0]):
+        raise_flag(starts[k])
     advance_clusters(q_lo, q_hi, ar, x, v, a, span, h_next, rates, skips, h_max, h_min, p0, v0, p1, v1, cur_d, cur_s,
                      wg, f0, f1, s0, s1, kin_t0, ramp_time, fu, fa, zeta, am, af, beta, gamma, lumped, xtol, max_iter,
                      skip, atol, rtol, ttol, work_arrays, state_work, status, where, per_cluster)
@@ -84,9 +94,13 @@ def advance_lines(threads, parts, outcomes, ar, x, v, a, span, h_next, rates, sk
               kin_t0, ramp_time, fu, fa, zeta, am, af, beta, gamma, lumped, xtol, max_iter, skip, atol, rtol, ttol,
               work_arrays, state_work, status, where, per_cluster, extremes, ends, over)
     if len(parts) == 1:
-        advance_part(0, status.shape[0], *common, 0)
+        advance_part(0, status.shape[0], *common, 0, NO_STARTS)
     else:
-        threads.run([partial(advance_part, first, stop, *common, k) for k, (first, stop) in enumerate(parts)])
+        # the first range, on this thread, starts the others from compiled code, once this thread
+        # has let go of the GIL: the workers then take it at once instead of sleeping on it
+        starts = threads.start_flags(len(parts) - 1)
+        threads.run([partial(advance_part, first, stop, *common, k, starts if k == 0 else NO_STARTS)
+                     for k, (first, stop) in enumerate(parts)], started_by_first=True)
     return step_outcome(counters, per_cluster, status, where, over)
 
 
@@ -126,7 +140,7 @@ def load_step_kernels(outcomes, ar, state, wg, lumped, max_iter, work_arrays, st
                  state.newton_rates, state.newton_skips, t, t, cp, cp, cp, cp, state.current_depths,
                  state.current_speeds, wg, f0, f0, s0, s0, t, t, state.fluid_velocity, state.fluid_acceleration,
                  state.surface, t, t, t, t, lumped, t, max_iter, t, t, t, t, work_arrays, state_work, status, where,
-                 per_cluster, extremes, ends, over, 0)
+                 per_cluster, extremes, ends, over, 0, NO_STARTS)
     step_outcome(np.zeros(4, dtype=np.int64), per_cluster[:0], status[:0], where[:0], over[:0])
 
 
