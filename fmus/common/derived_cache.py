@@ -4,15 +4,20 @@ Building the hull's wave-filter taps and radiation tables took 0.3-1 s of every 
 mooring statics' first guess 0.3 s (scipy.optimize's import); each is a pure function of its
 inputs. :func:`cached_arrays` keeps them in ``<cache root>/derived/<kind>-<key>.npz``: ``key`` is a
 SHA-256 of everything the result depends on: a format version, the kind, the source code of the
-modules that compute it, the numpy version, the BLAS libraries and their thread counts (a matrix
-product's last bits depend on the count: orchestrator runs use one thread, a plain process all
-cores; without threadpoolctl to read it nothing is cached), and every input (arrays by dtype,
-shape and bytes, scalars by type and repr, dataclasses field by field). A changed input, code or
-thread count never finds an old file. The file is plain ``.npz`` (no pickle: ``np.load(...,
+modules that compute it, the numpy version, the BLAS libraries loaded and their versions, and every
+input (arrays by dtype, shape and bytes, scalars by type and repr, dataclasses field by field). A
+changed input or code never finds an old file. Every build runs with one BLAS thread
+(threadpoolctl's limit, lifted afterwards): a matrix product's last bits depend on the thread
+count, so a build in a host with all cores, one in an orchestrator run (one thread) and one in a
+process that had set another count gave three versions of the same tables, and which one a model
+got depended on which process had written the file (two hull FMUs in one C host differed at
+round-off; format 1 keyed the files by the thread count the process reported, which was not
+always the one the build ran with). Without threadpoolctl nothing is cached (and the build runs
+as the process is set). The file is plain ``.npz`` (no pickle: ``np.load(...,
 allow_pickle=False)``) holding the arrays, the key and a SHA-256 of the arrays; a file that does
 not load, whose key or checksum does not match, or whose arrays differ from the expected names,
 is ignored (logged) and rebuilt. Files are written to a temporary name and renamed (concurrent
-processes agree on one file). What is returned is bit for bit what ``build()`` returns in the
+processes agree on one file). What is returned is bit for bit what ``build()`` returns on one BLAS thread in the
 same process.
 
 Cache root: ``$DDMS_FMU_CACHE``, else ``$XDG_CACHE_HOME/ddms-fmu``, else ``~/.cache/ddms-fmu`` (the
@@ -40,7 +45,7 @@ import numpy as np
 
 LOG = logging.getLogger(__name__)
 
-FORMAT_VERSION = 1
+FORMAT_VERSION = 2  # 2: builds on one BLAS thread, the thread count no longer in the key
 #: Environment variable that turns the cache off ("0").
 SWITCH = "DDMS_DERIVED_CACHE"
 SUBDIR = "derived"
@@ -85,7 +90,7 @@ def content_key(kind: str, inputs: dict, sources: tuple[str, ...], skip: tuple[s
     TypeError
         An input of another type.
     """
-    blas = blas_threads()
+    blas = blas_libraries()
     if blas is None:
         return None
     digest = hashlib.sha256(f"ddms-derived {FORMAT_VERSION} {kind} numpy {np.__version__} {blas}\n".encode())
@@ -101,17 +106,28 @@ def content_key(kind: str, inputs: dict, sources: tuple[str, ...], skip: tuple[s
     return digest.hexdigest()
 
 
-def blas_threads() -> str | None:
-    """The BLAS libraries loaded and their thread counts (a matrix product's last bits depend on the
-    count: orchestrator runs use one thread, a plain process all cores), or None without threadpoolctl."""
+def blas_libraries() -> str | None:
+    """The BLAS libraries loaded and their versions, or None without threadpoolctl (which
+    :func:`cached_arrays` needs to build on one thread)."""
     try:
         from threadpoolctl import threadpool_info
     except ImportError:
-        LOG.debug("threadpoolctl not available: the BLAS thread count is unknown, nothing is cached")
+        LOG.debug("threadpoolctl not available: builds cannot be put on one BLAS thread, nothing is cached")
         return None
-    libraries = sorted((str(i.get("internal_api")), str(i.get("version")), int(i.get("num_threads") or 0))
+    libraries = sorted((str(i.get("internal_api")), str(i.get("version")))
                        for i in threadpool_info() if i.get("user_api") == "blas")
     return repr(libraries)
+
+
+def _one_thread_build(build: Callable[[], dict[str, np.ndarray]]) -> dict[str, np.ndarray]:
+    """``build()`` with every BLAS library on one thread (the limit lifted afterwards), so that its
+    bits do not depend on the thread count the process runs with; as is without threadpoolctl."""
+    try:
+        from threadpoolctl import threadpool_limits
+    except ImportError:
+        return build()
+    with threadpool_limits(limits=1, user_api="blas"):
+        return build()
 
 
 def _source_file(name: str) -> str | None:
@@ -235,17 +251,17 @@ def cached_arrays(kind: str, inputs: dict, build: Callable[[], dict[str, np.ndar
     Returns
     -------
     dict
-        ``{name: ndarray}``, identical to what ``build()`` returns.
+        ``{name: ndarray}``, identical to what ``build()`` returns on one BLAS thread.
     """
     key = content_key(kind, inputs, sources, skip) if enabled() else None
     if key is None:
-        return build()
+        return _one_thread_build(build)
     path = cache_dir() / f"{kind}-{key[:32]}.npz"
     arrays = load(path, key, names)
     if arrays is not None:
         LOG.debug("derived cache hit: %s", path.name)
         return arrays
-    arrays = build()
+    arrays = _one_thread_build(build)
     if set(arrays) != set(names):
         raise ValueError(f"derived-cache result of {kind}: arrays {sorted(arrays)}, declared {sorted(names)}")
     for name, value in arrays.items():

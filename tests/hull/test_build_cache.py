@@ -36,21 +36,26 @@ def test_cached_build_is_identical(tmp_path, monkeypatch):
                                                                                       fresh.filters.taps)
 
 
-def test_a_file_built_with_other_blas_threads_is_not_used(tmp_path, monkeypatch):
-    """Matrix products' last bits depend on the BLAS thread count: orchestrator runs use one thread.
-    A model built in one setting never takes the cached tables of another."""
+def test_the_tables_do_not_depend_on_the_blas_threads_of_the_process(tmp_path, monkeypatch):
+    """Matrix products' last bits depend on the BLAS thread count: every build runs on one thread,
+    so a model built in a process with one or with two threads, from the cache or not, is the same
+    bits, and one file serves both (format 1 kept one file per reported count; two hull FMUs of
+    one C host then differed at round-off)."""
     from threadpoolctl import threadpool_limits
 
     monkeypatch.setenv("DDMS_FMU_CACHE", str(tmp_path))
     config = load_hull_config(DEFAULT_HULL_FILE)
     db = load_database(config.database_path)
     params = HullParameters()
-    for threads in (1, 2, 1, 2):
+    models = []
+    for threads in (2, 1, 2, 1):
         with threadpool_limits(limits=threads):
-            model = HullModel(db, config, params, dt=0.2)
+            models.append(HullModel(db, config, params, dt=0.2))
             monkeypatch.setenv(derived_cache.SWITCH, "0")
-            fresh = HullModel(db, config, params, dt=0.2)
+            models.append(HullModel(db, config, params, dt=0.2))
             monkeypatch.setenv(derived_cache.SWITCH, "1")
-        assert np.array_equal(model.filters.taps, fresh.filters.taps)
-        assert np.array_equal(model.radiation.kernels, fresh.radiation.kernels)
-    assert len(list((tmp_path / derived_cache.SUBDIR).glob("hull-radiation-*.npz"))) == 2
+    for model in models[1:]:
+        assert np.array_equal(model.filters.taps, models[0].filters.taps)
+        assert np.array_equal(model.radiation.kernels, models[0].radiation.kernels)
+        assert np.array_equal(model.radiation.stage, models[0].radiation.stage)
+    assert len(list((tmp_path / derived_cache.SUBDIR).glob("hull-radiation-*.npz"))) == 1
