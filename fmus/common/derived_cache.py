@@ -17,8 +17,8 @@ as the process is set). The file is plain ``.npz`` (no pickle: ``np.load(...,
 allow_pickle=False)``) holding the arrays, the key and a SHA-256 of the arrays; a file that does
 not load, whose key or checksum does not match, or whose arrays differ from the expected names,
 is ignored (logged) and rebuilt. Files are written to a temporary name and renamed (concurrent
-processes agree on one file). What is returned is bit for bit what ``build()`` returns on one BLAS thread in the
-same process.
+processes agree on one file). What is returned is bit for bit what ``build()`` returns on one BLAS
+thread in the same process.
 
 Cache root: ``$DDMS_FMU_CACHE``, else ``$XDG_CACHE_HOME/ddms-fmu``, else ``~/.cache/ddms-fmu`` (the
 folder of the FMUs' staged sources, :mod:`fmus.common.fmi.bootstrap`). ``DDMS_DERIVED_CACHE=0``

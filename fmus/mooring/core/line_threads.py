@@ -92,9 +92,7 @@ def _finished_then_spin(done, flag, limit):
     """Set done[0] (the task has finished and this thread holds no GIL: the caller, watching for
     it without the GIL, takes the GIL back without waiting for it), then :func:`_spin` on ``flag``."""
     raise_flag(done)
-    n = 0
-    while _watch(flag) == 0 and n < limit:
-        n += 1
+    _spin(flag, limit)
 
 
 #: Most threads a model may use (more than the machine's cores only adds hand-over cost).
